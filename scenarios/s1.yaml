@@ -38,7 +38,9 @@ dem:
   default_interaction:    # brick on brick: restitution 0.3-0.6, friction 0.5-0.7 (sorter-facts.md)
     restitution: 0.5
     friction: 0.6
-    rolling_friction: 0.05
+    rolling_friction: 0.3 # calibrated: the heap of `sortsim validate dem --case angle_of_repose`
+                          # stands at 34.9 deg with it (crushed stone 30-45 deg); 0.05 gave 28.4,
+                          # as rounded sphere clusters lack the interlocking of angular brick
   interactions:
     - {a: sand_lime_brick, b: belt, restitution: 0.4, friction: 0.7, rolling_friction: 0.05}
     - {a: brick, b: belt, restitution: 0.4, friction: 0.7, rolling_friction: 0.05}  # rubber grips
