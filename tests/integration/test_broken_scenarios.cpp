@@ -34,6 +34,9 @@ class BrokenScenario : public ::testing::TestWithParam<std::string> {};
 TEST_P(BrokenScenario, GivesItsErrorAndWritesNothing) {
   const fs::path file = fs::path(SORTSIM_SOURCE_DIR) / "tests/integration/broken" / GetParam();
   const auto expected = expectations(file);
+#ifndef SORTSIM_HAVE_GRIDSORT
+  if (GetParam().rfind("gridsort_", 0) == 0) GTEST_SKIP() << "built without gridsort";
+#endif
   ASSERT_FALSE(expected.empty()) << file << " has no '# expect:' first line";
   const fs::path out = fs::temp_directory_path() / ("sortsim_broken_" + GetParam());
   fs::remove_all(out);
