@@ -87,6 +87,14 @@ void VtkSeries::write(const World& world) {
   ++frames_;
 }
 
+std::string VtkSeries::last_spheres_file() const {
+  return spheres_.entries().empty() ? std::string() : spheres_.entries().back().file;
+}
+
+std::string VtkSeries::last_walls_file() const {
+  return walls_.entries().empty() ? std::string() : walls_.entries().back().file;
+}
+
 void VtkSeries::save_state(ArchiveWriter& a) const {
   a.tag("dem.vtk_series");
   a.write(frames_);

@@ -28,7 +28,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr std::uint64_t kCheckpointMagic = 0x534F525453494D31ull;  // "SORTSIM1"
+// Bumped when the layout changes, so that an older checkpoint is refused rather than misread.
+constexpr std::uint64_t kCheckpointMagic = 0x534F525453494D32ull;  // "SORTSIM2"
 
 std::string default_out_dir(const std::string& name) {
   const std::time_t now = std::time(nullptr);
@@ -89,6 +90,9 @@ class Run {
       fs::create_directories(out_ + "/vtk");
       vtk_ = dem::VtkSeries(out_ + "/vtk");
       if (sim_.coupling().enabled()) jets_vtk_ = vtk::Series(out_ + "/vtk/jets.pvd");
+      // One file that opens the whole scene in ParaView: particles, walls and jets as parts of
+      // each time step (the air has its own series, air/air.pvd, at its own interval).
+      scene_vtk_ = vtk::Series(out_ + "/run.pvd");
     }
     camera_out_ = std::make_unique<render::CameraOutput>(out_ + "/camera", settings_.render.camera);
     if (settings_.render.scene.write_video) {
@@ -106,12 +110,13 @@ class Run {
     const std::string bytes = io::read_file(path);
     ArchiveReader in(std::vector<char>(bytes.begin(), bytes.end()));
     if (in.read<std::uint64_t>() != kCheckpointMagic)
-      throw std::runtime_error("'" + path + "' is not a sortsim checkpoint");
+      throw std::runtime_error("'" + path + "' is not a checkpoint of this sortsim version (or not a checkpoint at all)");
     sim_.load_state(in);
     algorithm_->load_state(in);
     recorder_.load_state(in);
     vtk_.load_state(in);
     jets_vtk_.load_entries(in);
+    scene_vtk_.load_entries(in);
     in.read(next_vtk_);
     in.read(next_checkpoint_);
     in.read(frames_);
@@ -126,6 +131,7 @@ class Run {
     recorder_.save_state(out);
     vtk_.save_state(out);
     jets_vtk_.save_entries(out);
+    scene_vtk_.save_entries(out);
     out.write(next_vtk_);
     out.write(next_checkpoint_);
     out.write(frames_);
@@ -164,12 +170,15 @@ class Run {
       if (settings_.output.vtk_interval > 0 && sim_.time() >= next_vtk_ - 1e-12) {
         ScopedTimer t(timers_, "output");
         vtk_.write(sim_.world());
+        scene_vtk_.add(sim_.time(), "vtk/" + vtk_.last_spheres_file(), 0);
+        scene_vtk_.add(sim_.time(), "vtk/" + vtk_.last_walls_file(), 1);
         if (jets_vtk_.active()) {
           // The jets beside the particles: exit, axis, valve opening, velocity, momentum flux.
           char name[32];
           std::snprintf(name, sizeof name, "jets_%06d.vtp", vtk_.frames() - 1);
           sim_.coupling().write_jets_vtp(out_ + "/vtk/" + name);
           jets_vtk_.add(sim_.time(), name);
+          scene_vtk_.add(sim_.time(), std::string("vtk/") + name, 2);
         }
         next_vtk_ += settings_.output.vtk_interval;
       }
@@ -301,7 +310,7 @@ class Run {
   RunRecorder recorder_;
   std::unique_ptr<SortingAlgorithm> algorithm_;
   dem::VtkSeries vtk_;
-  vtk::Series jets_vtk_;
+  vtk::Series jets_vtk_, scene_vtk_;
   std::unique_ptr<render::CameraOutput> camera_out_;
   std::unique_ptr<render::SceneCamera> scene_camera_;
   std::unique_ptr<render::VideoFile> scene_video_;

@@ -27,6 +27,9 @@ class VtkSeries {
   explicit VtkSeries(std::string folder);
   void write(const World& world);
   int frames() const { return frames_; }
+  // The files of the last frame, relative to the folder (the walls: the last ones written).
+  std::string last_spheres_file() const;
+  std::string last_walls_file() const;
   void save_state(ArchiveWriter& out) const;
   void load_state(ArchiveReader& in);
 
