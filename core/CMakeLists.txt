@@ -2,6 +2,7 @@
 # VTK series, checkpoints, progress, validation cases, model registries.
 add_library(sortsim_core
   src/config.cpp
+  src/config_tree.cpp
   src/geometry.cpp
   src/io.cpp
   src/progress.cpp

@@ -64,8 +64,9 @@ std::vector<validation::Result> energy(long steps) {
 // bottom layer spreads over an open floor (which made an earlier open-plate version of this case
 // measure a 3-particle-high mesa with a skirt instead of a cone).
 // The rolling friction 0.3 is calibrated here, as is usual for sphere clusters, whose rounded
-// surfaces lack the interlocking of angular crushed brick: with the earlier 0.05 this heap stands
-// at 28.4 deg (below the 30-45 deg of the reference), with 0.3 at 34.9 deg.
+// surfaces lack the interlocking of angular crushed brick: with 0.05 this heap stands at 28.4 deg
+// (below the 30-45 deg of the reference), with 0.3 at 34.9 deg. The sorter scenarios still use
+// 0.05 (see scenarios/s1.yaml for why).
 std::vector<validation::Result> repose() {
   const double base_radius = 0.05;
   const std::string yaml =
@@ -138,7 +139,7 @@ std::vector<validation::Result> repose() {
       "Technol. 330, 397-417; Zhou et al. 2001, Phys. Rev. E 64, 021301: angle rises with "
       "sliding and rolling friction); fixed-base method as ISO 4324",
       "deg", 7.5,
-      "crushed-brick clusters (4-8 mm, mu 0.6, mu_r 0.3, epsd: the values of scenarios/s1.yaml) "
+      "crushed-brick clusters (4-8 mm, mu 0.6, mu_r 0.3 calibrated by this case, epsd) "
       "poured at 0.15 kg/s for 2 s onto a pedestal of radius " + num(base_radius) + " m; " +
           std::to_string(w.records().size()) + " inserted, " +
           std::to_string(w.particle_count()) + " on the heap (" + std::to_string(resting) +

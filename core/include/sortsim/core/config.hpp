@@ -56,7 +56,7 @@ struct Doc {
   Range range = {};
 };
 
-struct Node;  // located YAML tree, defined in config.cpp
+struct Node;  // located YAML tree (core/src/config_tree.hpp)
 class Documenter;
 
 class Section {
