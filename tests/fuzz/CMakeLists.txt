@@ -27,6 +27,7 @@ set(fuzz_bin ${CMAKE_CURRENT_BINARY_DIR}/fuzz_scenario)
 set(fuzz_sources
     ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_scenario.cpp
     ${CMAKE_SOURCE_DIR}/core/src/config.cpp
+    ${CMAKE_SOURCE_DIR}/core/src/config_tree.cpp
     ${CMAKE_SOURCE_DIR}/core/src/geometry.cpp
     ${CMAKE_SOURCE_DIR}/sorter/src/machine.cpp)
 set(fuzz_include_flags -I${CMAKE_SOURCE_DIR}/core/include -I${CMAKE_SOURCE_DIR}/sorter/include)
@@ -40,6 +41,7 @@ add_custom_command(
           ${fuzz_include_flags} ${fuzz_sources} -lyaml-cpp -o ${fuzz_bin}
   DEPENDS ${fuzz_sources}
           ${CMAKE_SOURCE_DIR}/core/include/sortsim/core/config.hpp
+          ${CMAKE_SOURCE_DIR}/core/src/config_tree.hpp
           ${CMAKE_SOURCE_DIR}/core/include/sortsim/core/geometry.hpp
           ${CMAKE_SOURCE_DIR}/sorter/include/sortsim/sorter/machine.hpp
   COMMENT "Building the libFuzzer target fuzz_scenario with ${SORTSIM_CLANGXX}"
