@@ -7,6 +7,24 @@
 
 namespace sortsim::gridsort {
 
+void keep_likely_ejects(const cv::Mat& class_map, const cv::Mat& probabilities,
+                        const std::vector<std::uint8_t>& eject_values, double min_probability,
+                        cv::Mat& out) {
+  class_map.copyTo(out);
+  if (min_probability <= 0.0) return;
+  if (probabilities.size() != class_map.size() || probabilities.depth() != CV_32F)
+    throw std::invalid_argument("keep_likely_ejects: probabilities must be CV_32F of the map's size");
+  bool eject[256] = {};
+  for (const auto v : eject_values) eject[v] = true;
+  const int C = probabilities.channels();
+  for (int y = 0; y < out.rows; ++y) {
+    uchar* c = out.ptr<uchar>(y);
+    const float* q = probabilities.ptr<float>(y);
+    for (int x = 0; x < out.cols; ++x, q += C)
+      if (eject[c[x]] && c[x] < C && q[c[x]] < min_probability) c[x] = 0;
+  }
+}
+
 ActivationExtractor::ActivationExtractor(const ForecastGeometry& g, const ActivationSettings& s,
                                          const sorter::Machine& machine)
     : geometry_(g), settings_(s), machine_(&machine) {

@@ -42,6 +42,12 @@ GridsortSettings read_gridsort_settings(config::Section s,
                           {"m/s", "v_avg, the particle speed that converts forecast rows to time "
                                   "(paper: the belt speed; 0 takes sorter.belt.speed).",
                            Range::non_negative()});
+  g.eject_probability = s.get(
+      "eject_probability", g.eject_probability,
+      {"", "0: every forecast pixel takes its most likely class (paper, Sec. 3.1). Above 0: a pixel "
+           "counts for a class to eject only when its forecast probability is at least this; a "
+           "forecast that blurs particles wider than they are then fires on their cores.",
+       Range::between(0, 1)});
   auto& a = g.activation;
   a.min_blob_area_px = s.get("min_blob_area_px", a.min_blob_area_px,
                              {"px", "Forecast blobs of classes to eject with fewer pixels (at H_out x "

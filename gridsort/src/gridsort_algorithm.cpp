@@ -76,6 +76,8 @@ class GridsortAlgorithm : public sorter::SortingAlgorithm {
         g.average_speed > 0 ? g.average_speed : v_belt, ctx.frame_interval);
     for (std::size_t c = 0; c < ctx.class_eject.size(); ++c)
       if (ctx.class_eject[c]) g.activation.eject_values.push_back(static_cast<std::uint8_t>(c + 1));
+    eject_probability_ = g.eject_probability;
+    eject_values_ = g.activation.eject_values;
     runner_ = std::make_unique<ForecastRunner>(model, mode, fg.height_px, fg.width_px, g.threads);
     extractor_ = std::make_unique<ActivationExtractor>(fg, g.activation, *ctx.machine);
   }
@@ -87,10 +89,19 @@ class GridsortAlgorithm : public sorter::SortingAlgorithm {
     ++frames_;
     if (!ready) return {};
     ++forecasts_;
-    auto acts = extractor_->extract(runner_->class_map(), frame.time);
+    auto acts = extractor_->extract(eject_map(), frame.time);
     for (const auto& b : extractor_->boxes()) boxes_emitted_ += b.emitted ? 1 : 0;
     activations_ += static_cast<long long>(acts.size());
     return acts;
+  }
+
+  // The class map the activations are taken from: the forecast's, or with eject_probability the
+  // pixels of classes to eject kept only where that class is at least that likely.
+  const cv::Mat& eject_map() {
+    if (eject_probability_ <= 0.0) return runner_->class_map();
+    keep_likely_ejects(runner_->class_map(), runner_->probabilities(), eject_values_,
+                       eject_probability_, filtered_);
+    return filtered_;
   }
 
   std::vector<std::pair<std::string, double>> statistics() const override {
@@ -125,6 +136,9 @@ class GridsortAlgorithm : public sorter::SortingAlgorithm {
  private:
   DeploymentRows rows_;
   std::unique_ptr<ForecastRunner> runner_;
+  double eject_probability_ = 0.0;
+  std::vector<std::uint8_t> eject_values_;
+  cv::Mat filtered_;
   std::unique_ptr<ActivationExtractor> extractor_;
   long long frames_ = 0, forecasts_ = 0, boxes_emitted_ = 0, activations_ = 0;
   double network_seconds_ = 0.0;  // wall time: reported, never part of the state's results

@@ -247,3 +247,23 @@ TEST(GridsortAlgorithm, RunsInTheLoopOnAMatchingCamera) {
   (void)n;  // an untrained model may or may not forecast bricks
   fs::remove_all(dir);
 }
+
+// eject_probability: pixels of a class to eject that the forecast gives less than the threshold
+// fall back to background; other classes and likely pixels are kept; 0 keeps the paper's map.
+TEST(KeepLikelyEjects, ResetsUnlikelyEjectPixelsOnly) {
+  cv::Mat map(1, 4, CV_8UC1), prob(1, 4, CV_32FC3);
+  const uchar values[4] = {1, 1, 2, 0};
+  const float p[4][3] = {{0.1f, 0.8f, 0.1f}, {0.45f, 0.5f, 0.05f}, {0.3f, 0.2f, 0.5f}, {0.9f, 0.05f, 0.05f}};
+  for (int x = 0; x < 4; ++x) {
+    map.at<uchar>(0, x) = values[x];
+    for (int k = 0; k < 3; ++k) prob.at<cv::Vec3f>(0, x)[k] = p[x][k];
+  }
+  cv::Mat out;
+  keep_likely_ejects(map, prob, {1}, 0.7, out);
+  EXPECT_EQ(out.at<uchar>(0, 0), 1);  // 0.8 >= 0.7
+  EXPECT_EQ(out.at<uchar>(0, 1), 0);  // most likely, but only 0.5
+  EXPECT_EQ(out.at<uchar>(0, 2), 2);  // not a class to eject: as forecast
+  EXPECT_EQ(out.at<uchar>(0, 3), 0);
+  keep_likely_ejects(map, prob, {1}, 0.0, out);
+  EXPECT_EQ(cv::countNonZero(out != map), 0);
+}

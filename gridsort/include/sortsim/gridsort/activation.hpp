@@ -62,6 +62,13 @@ struct ForecastBox {
   bool emitted = false;
 };
 
+// `class_map` (CV_8UC1) into `out`, with the pixels of `eject_values` reset to background where
+// `probabilities` (CV_32FC(classes), channel = map value) gives their class less than
+// `min_probability`. 0 copies the map unchanged (the paper's most-likely class).
+void keep_likely_ejects(const cv::Mat& class_map, const cv::Mat& probabilities,
+                        const std::vector<std::uint8_t>& eject_values, double min_probability,
+                        cv::Mat& out);
+
 class ActivationExtractor {
  public:
   ActivationExtractor(const ForecastGeometry& geometry, const ActivationSettings& settings,

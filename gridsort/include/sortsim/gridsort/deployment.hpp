@@ -22,6 +22,9 @@ struct GridsortSettings {
   std::string device = "cpu";
   int output_height_px = 0, output_width_px = 0;  // H_out x W_out; 0: the target part's size
   double average_speed = 0.0;                 // m/s; 0: the belt speed (paper)
+  // 0: each pixel takes its most likely class (paper). > 0: a pixel counts for a class to eject
+  // only when the forecast gives that class at least this probability (narrows blurred blobs).
+  double eject_probability = 0.0;
   ActivationSettings activation;              // eject_values filled by the algorithm
   sorter::SegmentationSettings segmentation;  // for `sortsim dataset --targets segmentation`
 };
