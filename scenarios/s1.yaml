@@ -86,6 +86,10 @@ camera:
 
 algorithm:
   name: predictive-tracking
+  gridsort:                 # with --algorithm gridsort
+    eject_probability: 0.6  # brick pixels only where the forecast is >= 60 % sure; chosen on the
+                            # demo, seed 7 (TNR/TPR): most likely class 0.948/0.882, 0.6 0.952/0.906,
+                            # 0.7 0.904/0.931 (the fast model blurs particles wider than they are)
 
 output:
   vtk_interval: 0.1       # s: 300 frames over the run is enough to watch it in ParaView

@@ -7,7 +7,7 @@
 #       0.64), stops when the initial residuals of U and p are below 1e-6 (shared/reference/
 #       peer-baselines set-up). sortsim: tvd_van_leer, implicit diffusion, Courant 0.9, stops when
 #       max |du| / dt < 1e-5. Equal accuracy: both max |u - u_Ghia| are printed (Ghia et al. 1982).
-#   jet3d_re100_64x41x41  round laminar jet in a box of 107,584 cells, both dt 0.01 to t = 8 (steady
+#   jet3d_re100_64x41x41  round laminar jet in a box of 107,584 cells, both dt 0.008 to t = 8 (steady
 #       to 1e-4): wall time, cell-steps/s, and the centreline velocities of both (their difference is
 #       the accuracy check). icoFoam: central differences, GAMG to 1e-6 (relTol 0.05), 2 PISO
 #       correctors; sortsim: tvd_van_leer, MGPCG to a relative divergence of 5e-9.
@@ -24,6 +24,9 @@ quick="${SORTSIM_BENCH_QUICK:-0}"
 CASES="${CASES:-cavity2d jet3d}"
 WORK="${WORK:-$build/bench-cfd-work}"
 JET_END="$([[ "$quick" == 1 ]] && echo 2 || echo 8)"
+# 0.008 s: below the stability limit sortsim checks for a fixed step (0.0097 s at the jet's peak
+# speed, van Leer with explicit diffusion); 0.01 is refused. Both solvers take the same step.
+JET_DT=0.008
 [[ -x "$prog" ]] || { echo "bench_vs_icofoam: $prog not built (make cfd_bench)" >&2; exit 1; }
 command -v jq > /dev/null || { echo "bench_vs_icofoam: jq missing (scripts/install-deps.sh)" >&2; exit 1; }
 
@@ -91,13 +94,13 @@ cavity2d)
   done
   ;;
 jet3d)
-  rm -rf "$WORK/jet3d"; END="$JET_END" "$here/openfoam/make_cases.sh" "$WORK" jet3d
-  ours1="$(OMP_NUM_THREADS=1 "$prog" jetbox --nx 64 --ny 41 --end "$JET_END")"
+  rm -rf "$WORK/jet3d"; END="$JET_END" DT3D="$JET_DT" "$here/openfoam/make_cases.sh" "$WORK" jet3d
+  ours1="$(OMP_NUM_THREADS=1 "$prog" jetbox --nx 64 --ny 41 --end "$JET_END" --dt "$JET_DT")"
   ( cd "$WORK/jet3d"
     blockMesh > log.blockMesh 2>&1 && topoSet > log.topoSet 2>&1 && createPatch -overwrite > log.createPatch 2>&1
     t0=$(now); "${TUNE[@]}" icoFoam > log.icoFoam 2>&1; t1=$(now)
     awk -v a="$t0" -v b="$t1" 'BEGIN{printf "%.3f\n", b-a}' > wall.txt )
-  ours2="$(OMP_NUM_THREADS=2 "$prog" jetbox --nx 64 --ny 41 --end "$JET_END")"
+  ours2="$(OMP_NUM_THREADS=2 "$prog" jetbox --nx 64 --ny 41 --end "$JET_END" --dt "$JET_DT")"
   d="$WORK/jet3d"
   wall=$(cat "$d/wall.txt")
   cells=$(grep -m1 'nCells' "$d/log.blockMesh" | awk '{print $2}')

@@ -36,14 +36,15 @@ double wall_now() {
 
 // Round jet, Re_D = 100: box [0, 1.6] x [-0.5, 0.5]^2 of 64 x 41 x 41 cells (odd across: the axis runs
 // through cell centres), a disk inlet of D = 0.2 at the centre of x = 0 (u = 1), the rest of that face
-// a wall, the other faces open (p = 0). Fixed dt = 0.01 (Courant number 0.4 at the inlet), run to
+// a wall, the other faces open (p = 0). Fixed dt = 0.008 (Courant number 0.33 at the inlet; 0.01 is
+// above the stability limit the solver checks, 0.0097 s at the jet's peak speed), run to
 // t = end. Prints wall time, cell-steps/s and the centreline velocity at the cell centres x = 0.4125,
 // 0.8125, 1.2125 with its change over the last time unit (how converged it is).
 int jetbox(int argc, char** argv) {
   const int nx = static_cast<int>(arg(argc, argv, "--nx", 64));
   const int ny = static_cast<int>(arg(argc, argv, "--ny", 41));
   const double t_end = arg(argc, argv, "--end", 8.0);
-  const double dt = arg(argc, argv, "--dt", 0.01);
+  const double dt = arg(argc, argv, "--dt", 0.008);
   Settings s;
   s.domain_min = Vec3(0, -0.5, -0.5);
   s.domain_max = Vec3(1.6, 0.5, 0.5);

@@ -8,12 +8,12 @@
 #             u = 1, the rest of x = 0 a wall, other faces open (p = 0, inflow allowed), nu = 2e-3,
 #             dt = 0.01 to t = END (8), GAMG p 1e-6 relTol 0.05, PISO 2 correctors; probes of U on
 #             the axis at the cell centres x = 0.4125, 0.8125, 1.2125.
-# Env: N2D (128), DT2D (0.005), NX (64), NY (41), END (8), DT3D (0.01).
+# Env: N2D (128), DT2D (0.005), NX (64), NY (41), END (8), DT3D (0.008).
 set -euo pipefail
 dest=${1:-.}
 which=${2:-all}
 N2D=${N2D:-128}; DT2D=${DT2D:-0.005}
-NX=${NX:-64}; NY=${NY:-41}; END=${END:-8}; DT3D=${DT3D:-0.01}
+NX=${NX:-64}; NY=${NY:-41}; END=${END:-8}; DT3D=${DT3D:-0.008}
 
 hdr() { # class object
   printf 'FoamFile\n{\n    version     2.0;\n    format      ascii;\n    class       %s;\n    object      %s;\n}\n' "$1" "$2"
