@@ -3,6 +3,8 @@
 #include "solver_impl.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 namespace sortsim::cfd {
 
@@ -113,6 +115,31 @@ double FlowSolver::cell_pressure(int cell) const {
 
 double FlowSolver::face_velocity(int axis, int i, int j, int k) const {
   return impl_->u[axis][impl_->lay.idx(i, j, k)];
+}
+
+FastestCell FlowSolver::fastest_cell() const {
+  const auto& s = *impl_;
+  FastestCell best;
+  double best2 = -1.0;
+  for (int c = 0; c < s.grid.cell_count(); ++c) {
+    const auto ijk = s.grid.cell_ijk(c);
+    const long f = s.lay.idx(ijk[0], ijk[1], ijk[2]);
+    if (!s.fluid[f]) continue;
+    double s2 = 0.0;
+    bool finite = true;
+    for (int d = 0; d < 3; ++d) {
+      const double lo = s.u[d][f], hi = s.u[d][f + s.lay.s[d]];
+      finite = finite && std::isfinite(lo) && std::isfinite(hi);
+      const double v = std::max(std::fabs(lo), std::fabs(hi));
+      s2 += v * v;
+    }
+    if (!finite) return {c, s.grid.cell_centre(c), std::numeric_limits<double>::infinity(), false};
+    if (s2 > best2) {
+      best2 = s2;
+      best = {c, s.grid.cell_centre(c), std::sqrt(s2), true};
+    }
+  }
+  return best;
 }
 
 bool FlowSolver::is_fluid(int cell) const {

@@ -107,13 +107,22 @@ std::string Simulation::check_health() const {
   }
   if (air_ && air_->steps() > 0) {
     const cfd::StepStats& s = air_->last_step();
-    if (!std::isfinite(s.max_velocity) || s.max_velocity > b.max_air_speed)
-      return when + "the air's largest velocity is " + config::format_double(s.max_velocity) +
-             " m/s (beyond safety.max_air_speed = " + config::format_double(b.max_air_speed) +
+    if (!std::isfinite(s.max_velocity) || s.max_velocity > b.max_air_speed) {
+      const cfd::FastestCell f = air_->fastest_cell();
+      const auto ijk = air_->grid().cell_ijk(std::max(f.cell, 0));
+      const std::string where =
+          "air cell " + std::to_string(f.cell) + " (i, j, k = " + std::to_string(ijk[0]) + ", " +
+          std::to_string(ijk[1]) + ", " + std::to_string(ijk[2]) + "; centre (" + config::format_double(f.centre.x()) +
+          ", " + config::format_double(f.centre.y()) + ", " + config::format_double(f.centre.z()) + ") m)";
+      return when + (f.finite ? "the air's largest velocity is " + config::format_double(s.max_velocity) +
+                                    " m/s, in " + where
+                              : where + " has a velocity that is not finite") +
+             " (beyond safety.max_air_speed = " + config::format_double(b.max_air_speed) +
              " m/s) after air step " + std::to_string(s.step) + " of dt " + config::format_double(s.dt) +
              " s at Courant number " + config::format_double(s.cfl) +
              ". Likely cause: an air time step beyond the scheme's limit (air.time_step.cfl, "
              "coupling.jet_courant) or a momentum source from a packed bed (coupling.min_void_fraction)";
+    }
   }
   return {};
 }

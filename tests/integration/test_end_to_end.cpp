@@ -148,4 +148,21 @@ TEST(BlowUpDetection, StopsWithTimeParticleCauseAndADump) {
   EXPECT_FALSE(fs::exists(out / "results.json")) << "a stopped run writes no results";
 }
 
+// The same for the air: a bound below the belt speed (the belt drags the air at 1.1 m/s) stops the run, and
+// the message names the cell (index, i j k and centre) where the air is fastest.
+TEST(BlowUpDetection, AirBoundNamesTheCell) {
+  const fs::path out = scratch("blowup_air");
+  const std::string log = out.string() + ".log";
+  const std::string cmd = kProgram + " -q run " + kSource +
+                          "/scenarios/demo.yaml --duration 0.2 --set safety.max_air_speed=0.5 --out " +
+                          out.string() + " > " + log + " 2>&1";
+  EXPECT_NE(std::system(cmd.c_str()), 0);
+  const std::string text = read(log);
+  for (const char* what : {"at t = ", "air cell ", "i, j, k = ", "centre (", "safety.max_air_speed", "Likely cause",
+                           "State dump"})
+    EXPECT_NE(text.find(what), std::string::npos) << what << " missing in: " << text;
+  EXPECT_TRUE(fs::exists(out / "blowup" / "state.bin"));
+  EXPECT_FALSE(fs::exists(out / "results.json"));
+}
+
 }  // namespace

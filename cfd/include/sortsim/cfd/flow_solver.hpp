@@ -56,6 +56,14 @@ enum class PatchKind {
   Volume,    // inside the domain: volume flux U A and momentum flux rho U^2 A spread over cells
 };
 
+// Where the air is fastest (or not finite): for blow-up messages. Not for hot loops (scans the grid).
+struct FastestCell {
+  int cell = -1;          // Grid::cell_index; -1 when there is no fluid cell
+  Vec3 centre = Vec3::Zero();
+  double speed = 0.0;     // m/s, magnitude from the largest face velocity per axis; inf if not finite
+  bool finite = true;     // false: this is the first cell whose face velocities are NaN or inf
+};
+
 struct PatchInfo {
   InletPatchSpec spec;
   PatchKind kind = PatchKind::Volume;
@@ -125,6 +133,7 @@ class FlowSolver {
   // Velocity component `axis` on face (i, j, k): i, j, k count faces along `axis` (0..n) and cells
   // across it.
   double face_velocity(int axis, int i, int j, int k) const;
+  FastestCell fastest_cell() const;
   double kinetic_energy() const;  // J: sum over faces of rho u^2 / 2 V_face
   const StepStats& last_step() const;
 
