@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 
 namespace sortsim::cfd::validation_cases {
 
@@ -106,17 +107,21 @@ std::vector<validation::Result> round_jet() {
   s.inlets.push_back(nozzle);
   FlowSolver air(s);
 
-  // Measurement window and time: the starting jet's front passes x = 30 near t = 300; by t = 600
-  // the window has settled (the change over the last 100 time units is in the note).
+  // Measurement window and time: the starting jet's front passes x = 30 near t = 300, and the
+  // entrainment around it takes until t ~ 800 to settle. Measured on this grid (fits every 100 time
+  // units to t = 2500): S within 0.5 % of its final value from t = 800 on, the slope of 1/u_c within
+  // 1 % per 100 time units after t = 700 (a slow drift down, -3 % from t = 1000 to 2500, most likely from the
+  // open side boundaries, which take the place of the unbounded fluid). Read at t = 1000; the change
+  // of u_c over t = 900..1000 is in the note.
   std::vector<double> xs;
   for (double x = 12; x <= 30.0 + 1e-9; x += 2.0) xs.push_back(x);
   const auto t0 = std::chrono::steady_clock::now();
   double div = 0.0;
   std::vector<double> uc_before;
-  air.advance(500.0);
+  air.advance(900.0);
   for (double x : xs) uc_before.push_back(air.velocity_at(Vec3(x, 0, 0)).x());
-  while (air.time() < 600.0 - 1e-9) {
-    air.advance(std::min(10.0, 600.0 - air.time()));
+  while (air.time() < 1000.0 - 1e-9) {
+    air.advance(std::min(10.0, 1000.0 - air.time()));
     div = std::max(div, air.last_step().divergence);
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -140,7 +145,7 @@ std::vector<validation::Result> round_jet() {
                 "point-force patch K = U^2 A = 1 (U = 10, A = 0.01), nu = 0.04 (Re_K = 25), Landau-Squire a = "
                 "%.5f; grid 56 x 41 x 41 (h = 1 along the axis, 0.48 across it), tvd_van_leer, open "
                 "boundaries; fits over x = 12..30: 1/u_c = %.4f (x - %.2f), r_1/2 = %.4f (x - %.2f); u_c "
-                "changed by at most %.2f %% over t = 500..600; %ld steps, %.0f s wall; max divergence %.1e",
+                "changed by at most %.2f %% over t = 900..1000; %ld steps, %.0f s wall; max divergence %.1e",
                 a, m, -c / m, S, -cs / S, 100.0 * max_change, air.steps(), wall, div);
   const std::string src =
       "Landau-Squire jet (Landau 1944; Squire 1951; Batchelor 1967 sec. 4.6): u_c = 4 nu / ((a - 1) x)";
