@@ -1,8 +1,8 @@
 // Machine-level cases of the suite "coupling" (`sortsim validate coupling`): the real Machine from the
 // default `sorter:` settings, the DEM with its walls and hoppers, the air solver around the nozzles
 // and the two-way coupling with the jets. A brick particle on the belt, blown by the nozzles the KIT
-// rules select for it (duration ceil(L_mm / 4.8) 4.8 + 3.3 ms, window centred on its predicted
-// arrival at the nozzle line), must land in the reject hopper; the same particle past closed nozzles
+// rules select for it (duration ceil(L_mm / 4.8) 4.8 + 3.3 ms, window placed as the shared rules
+// place it, on its arrival predicted from its true state 20 mm before the nozzle line), must land in the reject hopper; the same particle past closed nozzles
 // in the accept hopper; the controller must keep the blocking rule over a burst of close commands.
 //
 // The nozzle line is written out (kNozzleLine) although it is the machine's default since this case
@@ -26,6 +26,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <random>
 #include <string>
 
 namespace sortsim::sorter {
@@ -34,6 +35,9 @@ namespace {
 // The nozzle line moved past the drum: exits at x = 35 mm are 9 mm clear of its surface, the camera
 // view still ends on the belt (35 - 58.6 mm), and the splitter is 85 mm further on.
 constexpr const char* kNozzleLine = "sorter:\n  nozzle_array: {x: 0.035}\n";
+// Where the lift is read: past the jets (they end near x = 0.05), before the splitter (x = 0.12),
+// which an unblown particle never passes (it meets the plate 58 mm below the tip).
+constexpr double kProbeX = 0.09;
 
 std::string num(double x) {
   char b[32];
@@ -44,6 +48,8 @@ std::string num(double x) {
 struct Flight {
   std::string hopper;        // where it landed ("" when lost or still flying)
   double z_at_splitter = 0;  // m, centre height when crossing the splitter's x
+  double bottom_at_splitter = 0;  // m, lowest point of the cluster then
+  double z_at_probe = 0;     // m, centre height when crossing kProbeX (past the jets, before the splitter)
   double vx = 0, vz = 0;     // m/s, velocity when leaving the air box
   double tip_z = 0;
   int activations = 0;
@@ -51,8 +57,11 @@ struct Flight {
   double jet_velocity = 0;   // m/s, effective exit velocity
 };
 
-// One brick particle of equivalent diameter d from the belt past nozzle `centre` (firing or not).
-Flight fly(double d, bool fire, double cell, double y_offset = 0.0) {
+// One brick particle of equivalent diameter d from the belt past nozzle `centre` (firing or not):
+// shape template `shape_k` of the class, laid on the belt in orientation `q`, `y_offset` across from
+// the nozzle centre; the valve window is placed `timing_error` s late (negative: early).
+Flight fly(double d, bool fire, double cell, double y_offset = 0.0, int shape_k = 0,
+           const Eigen::Quaterniond& q = Eigen::Quaterniond::Identity(), double timing_error = 0.0) {
   auto scenario = config::Scenario::from_string(kNozzleLine, "machine jets validation");
   auto root = scenario.root();
   const Machine machine(read_machine(root));
@@ -69,11 +78,14 @@ Flight fly(double d, bool fire, double cell, double y_offset = 0.0) {
   dem::World world(ds, machine.parts(), machine.domain(), std::nullopt, 11);
   const int centre = static_cast<int>(machine.nozzles().size()) / 2;
   const double y_c = machine.nozzles()[centre].y;
-  const int shape = world.class_shapes(0)[0];
+  const auto& shapes = world.class_shapes(0);
+  const int shape = shapes[static_cast<std::size_t>(shape_k) % shapes.size()];
   const auto& T = world.shape(shape);
   const double x0 = -0.04, v_belt = machine.belt_speed();
-  world.add_particle(0, shape, d, Vec3(x0, y_c + y_offset, T.half_extent.z() * d + 3e-4),
-                     Eigen::Quaterniond::Identity(), Vec3(v_belt, 0, 0));
+  // Dropped from just above its largest half extent so that any orientation clears the belt.
+  const bool flat = q.isApprox(Eigen::Quaterniond::Identity());
+  const double lift = (flat ? T.half_extent.z() : T.half_extent.maxCoeff()) * d + 3e-4;
+  world.add_particle(0, shape, d, Vec3(x0, y_c + y_offset, lift), q, Vec3(v_belt, 0, 0));
 
   // Air in a box around nine nozzles and the flight past them.
   cfd::Settings as;
@@ -94,23 +106,29 @@ Flight fly(double d, bool fire, double cell, double y_offset = 0.0) {
   }
   coupling::NozzleController controller(static_cast<int>(nozzles.size()), valve);
   Flight out;
-  if (fire) {
-    // What a sorting algorithm would command for it: the KIT rules on its true extent and arrival.
-    const auto box = world.particle_bounds(0);
+  // What a sorting algorithm would command for it, as the oracle does: once its centre is 20 mm
+  // before the nozzle line, the KIT rules on its true extent and its arrival and cross-belt position
+  // extrapolated from its true velocity.
+  bool commanded = !fire;
+  auto command = [&](const dem::ParticleState& s, std::size_t index) {
+    const auto box = world.particle_bounds(index);
+    const double dt = (machine.nozzle_line_x() - s.position.x()) / s.velocity.x();
     NozzlePrediction p;
-    p.arrival_time = (machine.nozzle_line_x() - x0) / v_belt;
-    p.y = y_c + y_offset;
+    p.arrival_time = world.time() + dt + timing_error;
+    p.y = s.position.y() + s.velocity.y() * dt;
     p.length = box.hi.x() - box.lo.x();
     p.width = box.hi.y() - box.lo.y();
     std::vector<Activation> acts;
     std::vector<int> buffer;
-    append_activations(machine, NozzleRules{}, p, 0.0, acts, buffer);
+    append_activations(machine, NozzleRules{}, p, world.time(), acts, buffer);
     for (const auto& a : acts) {
-      controller.command({a.nozzle - first, a.start_time, a.duration}, 0.0);
+      if (a.nozzle < first || a.nozzle - first >= static_cast<int>(nozzles.size())) continue;  // outside the box
+      controller.command({a.nozzle - first, a.start_time, a.duration}, world.time());
       out.duration = a.duration;
     }
     out.activations = static_cast<int>(acts.size());
-  }
+    commanded = true;
+  };
   coupling::Settings cs;
   cs.enabled = true;
   coupling::CoupledSimulation sim(cs, world, &air, nozzles, jet, controller);
@@ -118,7 +136,7 @@ Flight fly(double d, bool fire, double cell, double y_offset = 0.0) {
   out.tip_z = machine.spec().splitter.tip_z;
   const double x_split = machine.spec().splitter.x;
   std::vector<dem::FateEvent> events;
-  bool crossed = false, left_air = false;
+  bool crossed = false, left_air = false, probed = false;
   while (world.time() < 0.8 && out.hopper.empty()) {
     sim.step();
     world.take_fate_events(events);
@@ -126,14 +144,20 @@ Flight fly(double d, bool fire, double cell, double y_offset = 0.0) {
       out.hopper = e.hopper >= 0 ? world.hopper_names()[e.hopper] : "lost";
     if (world.index_of(0) < 0) break;
     const auto s = world.particle(world.index_of(0));
+    if (!commanded && s.position.x() >= machine.nozzle_line_x() - 0.02) command(s, static_cast<std::size_t>(world.index_of(0)));
     if (!left_air && s.position.x() > as.domain_max.x()) {
       left_air = true;
       out.vx = s.velocity.x();
       out.vz = s.velocity.z();
     }
+    if (!probed && s.position.x() >= kProbeX) {
+      probed = true;
+      out.z_at_probe = s.position.z();
+    }
     if (!crossed && s.position.x() >= x_split) {
       crossed = true;
       out.z_at_splitter = s.position.z();
+      out.bottom_at_splitter = world.particle_bounds(world.index_of(0)).lo.z();
     }
   }
   return out;
@@ -202,18 +226,71 @@ std::vector<validation::Result> blocking() {
 std::vector<validation::Result> grid_check() {
   const double d = 0.006;
   const Flight coarse = fly(d, true, 0.004), fine = fly(d, true, 0.002), none = fly(d, false, 0.004);
-  const double lift_coarse = coarse.z_at_splitter - none.z_at_splitter;
-  const double lift_fine = fine.z_at_splitter - none.z_at_splitter;
+  const double lift_coarse = coarse.z_at_probe - none.z_at_probe;
+  const double lift_fine = fine.z_at_probe - none.z_at_probe;
   std::vector<validation::Result> out;
   out.push_back(validation::compare(
       "machine_jet_lift_4mm_vs_2mm_grid", lift_coarse, lift_fine, 0.3,
       "the same shot on a grid twice as fine (effective inlet 2 cells wide, same thrust)", "m", 0.0,
-      "rise over the unblown flight at the splitter's x: 4 mm grid " + num(lift_coarse * 1e3) +
-          " mm, 2 mm grid " + num(lift_fine * 1e3) + " mm; tip " +
-          num((none.tip_z - none.z_at_splitter) * 1e3) + " mm above the unblown centre; 2 mm grid: " +
+      "rise over the unblown flight at x = " + num(kProbeX * 1e3) + " mm: 4 mm grid " +
+          num(lift_coarse * 1e3) + " mm, 2 mm grid " + num(lift_fine * 1e3) + " mm (unblown centre there " +
+          num(none.z_at_probe * 1e3) + " mm); 2 mm grid: " +
           describe(fine, d)));
   out.push_back(landing("machine_jet_ejects_brick_6mm_2mm_grid", fine, Machine::reject_hopper, d,
                         "a particle passing a firing nozzle lands in the reject hopper"));
+  return out;
+}
+
+// What the machine can do for an isolated brick when the valve timing is right: shots over sizes,
+// cross-belt offsets from the nozzle centre (0 to half the pitch), shape templates and random
+// orientations; and for 6 mm, the valve window placed early or late. One result per size (fraction
+// carried over the splitter, and the mean clearance in the note), one per timing error.
+// Measured: the lift of a lone 6 mm brick peaks at lead_time ~2.7 ms (the default is 1.2 ms), and
+// with 3.7 ms it was still carried 5 ms early and 4 ms late. The stream does not follow the lone
+// particle: lead_time 3.7 ms lowered the demo's oracle TNR (seed 7) from 0.980 to 0.895, so the
+// default stays; this map is the single-particle tolerance, not the tuning.
+std::vector<validation::Result> ejection_map() {
+  std::vector<validation::Result> out;
+  std::mt19937_64 rng(2026);
+  std::normal_distribution<double> g;
+  auto random_orientation = [&] {
+    Eigen::Quaterniond q(g(rng), g(rng), g(rng), g(rng));
+    return q.normalized();
+  };
+  const double pitch = Machine(read_machine(config::Scenario::from_string(kNozzleLine, "map").root()))
+                           .spec().nozzles.pitch;
+  for (const double d : {0.004, 0.005, 0.006, 0.007, 0.008}) {
+    int shots = 0, carried = 0;
+    double clearance = 0.0, worst = 1e9;
+    std::string missed;
+    for (const double f : {0.0, 0.25, 0.5})
+      for (int k = 0; k < 2; ++k) {
+        const Flight fl = fly(d, true, 0.004, f * pitch, k, random_orientation());
+        ++shots;
+        carried += fl.hopper == Machine::reject_hopper;
+        if (fl.hopper != Machine::reject_hopper)
+          missed += "; missed at offset " + num(f) + " pitch, shape " + std::to_string(k) + ": centre " +
+                    num((fl.z_at_splitter - fl.tip_z) * 1e3) + " mm (lowest point " +
+                    num((fl.bottom_at_splitter - fl.tip_z) * 1e3) + " mm) above the tip, landed " +
+                    (fl.hopper.empty() ? std::string("nowhere") : fl.hopper);
+        clearance += fl.z_at_splitter - fl.tip_z;
+        worst = std::min(worst, fl.z_at_splitter - fl.tip_z);
+      }
+    out.push_back(validation::compare(
+        "machine_jet_ejection_map_" + num(d * 1e3) + "mm", double(carried) / shots, 1.0, 0.1,
+        "an isolated brick fired at by the KIT rules with the right timing is carried over the splitter",
+        "", 1.0,
+        std::to_string(carried) + " of " + std::to_string(shots) +
+            " shots carried (offsets 0, 1/4, 1/2 pitch; 2 shapes in random orientations); centre above "
+            "the tip at its x: mean " + num(clearance / shots * 1e3) + " mm, least " + num(worst * 1e3) + " mm" + missed));
+  }
+  for (const double e : {-0.003, -0.002, -0.001, 0.001, 0.002, 0.003}) {
+    const Flight fl = fly(0.006, true, 0.004, 0.0, 0, Eigen::Quaterniond::Identity(), e);
+    out.push_back(validation::compare(
+        "machine_jet_timing_error_" + num(e * 1e3) + "ms", fl.hopper == Machine::reject_hopper ? 1.0 : 0.0,
+        1.0, 0.0, "a 6 mm brick is still carried when the valve window is off by this much", "", 1.0,
+        describe(fl, 0.006)));
+  }
   return out;
 }
 
@@ -225,6 +302,7 @@ std::vector<validation::Case> machine_jet_cases() {
       {"machine_closed_nozzle_accept", true, [] { return kept(); }},
       {"machine_blocking_rule", true, [] { return blocking(); }},
       {"machine_jet_grid_check", false, [] { return grid_check(); }},
+      {"machine_jet_ejection_map", false, [] { return ejection_map(); }},
   };
 }
 

@@ -6,6 +6,10 @@ set(SORTER_TEST_SOURCES test_detection.cpp test_kalman.cpp test_assignment.cpp t
 if(TARGET sortsim_render)
   list(APPEND SORTER_TEST_SOURCES test_rendered.cpp)
 endif()
+if(TARGET sortsim_coupling)
+  # The machine-level jet cases (sorter/src/validation_machine_jets.cpp) exist only then.
+  list(APPEND SORTER_TEST_SOURCES test_machine_validation.cpp)
+endif()
 add_executable(test_sorter ${SORTER_TEST_SOURCES})
 target_link_libraries(test_sorter PRIVATE sortsim_sorter GTest::gtest_main ${OpenCV_LIBS})
 if(TARGET sortsim_render)
