@@ -67,6 +67,11 @@ air:                      # the air around the nozzle array and the flight to th
   convection: semi_lagrangian   # unconditionally stable: the air step follows the coupling interval
   time_step:
     cfl: 4.0              # semi-Lagrangian: stable at any Courant number; 4 halves the cost of 2
+  open_boundary_inflow: total_pressure  # air drawn in through an open face starts from rest
+                          # (p = -rho u^2 / 2 there). With the static pressure held at 0 instead,
+                          # a through-flow between open faces costs nothing and grew to a 3-6 m/s
+                          # cross wind in the flight region within 1.5 s (demo, seed 1): oracle TNR
+                          # 0.889, 23 of its 29 misses at one side; with total pressure 1.000
   boundaries:             # all faces open (the real machine is open around the nozzle bar)
     x_min: {type: outlet}
     x_max: {type: outlet}

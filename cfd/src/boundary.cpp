@@ -98,17 +98,42 @@ void FlowSolver::Impl::fill_pressure_ghosts(std::vector<double>& q) const {
     const long sd = lay.s[d];
     const int n = lay.n[d];
     for_plane(lay, d, [&](long pl) {
+      // Outlets hold p_open on the boundary (0, or the total-pressure value where air enters);
+      // elsewhere the ghost is never used by a gradient.
+      const double lo = p_open[pl + (-1 + G) * sd], hi = p_open[pl + (n + G) * sd];
       for (int m = 1; m <= G; ++m) {
         if (periodic[d]) {
           q[pl + (-m + G) * sd] = q[pl + (n - m + G) * sd];
           q[pl + (n - 1 + m + G) * sd] = q[pl + (m - 1 + G) * sd];
         } else {
-          // Outlets hold p = 0 on the boundary; elsewhere the ghost is never used by a gradient.
-          q[pl + (-m + G) * sd] = 0.0;
-          q[pl + (n - 1 + m + G) * sd] = 0.0;
+          q[pl + (-m + G) * sd] = lo;
+          q[pl + (n - 1 + m + G) * sd] = hi;
         }
       }
     });
+  }
+}
+
+void FlowSolver::Impl::update_open_pressure() {
+  if (!settings.outlet_total_pressure) return;
+  for (int d = 0; d < 3; ++d) {
+    if (periodic[d]) continue;
+    const long sd = lay.s[d];
+    const int n = lay.n[d];
+    for (int side = 0; side < 2; ++side) {
+      if (settings.boundaries[2 * d + side].type != BoundaryType::Outlet) continue;
+      for_plane(lay, d, [&](long pl) {
+        const long f = pl + ((side == 0 ? 0 : n) + G) * sd;  // the boundary face
+        const long g = side == 0 ? pl + (-1 + G) * sd : f;   // the ghost cell beyond it
+        if (state[d][f] != detail::kOpen) {
+          p_open[g] = 0.0;
+          return;
+        }
+        const double un = u[d][f];
+        const bool entering = side == 0 ? un > 0.0 : un < 0.0;
+        p_open[g] = entering ? -0.5 * rho * un * un : 0.0;
+      });
+    }
   }
 }
 

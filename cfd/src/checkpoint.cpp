@@ -76,6 +76,7 @@ void FlowSolver::load_state(ArchiveReader& in) {
   s.update_pressure_coefficients();
   s.eps_changed = eps_changed;
   s.fill_ghosts(s.u);
+  s.update_open_pressure();
   s.fill_pressure_ghosts(s.p);
   s.rate_valid = false;
 }

@@ -88,6 +88,29 @@ void FlowSolver::Impl::project(double dt, double u_ref, bool with_sources) {
         mg_w[m] = wscale * cell_h_over_v[m];
         mg_x[m] = p[c];
       }
+  if (settings.outlet_total_pressure) {
+    // Dirichlet values at open faces: T (p_c - p_open) moves T p_open to the right-hand side.
+    const auto& T = mg.transmissibility();
+    for (int a = 0; a < 3; ++a) {
+      if (periodic[a]) continue;
+      const int e1 = (a + 1) % 3, e2 = (a + 2) % 3;
+      for (int side = 0; side < 2; ++side) {
+        if (settings.boundaries[2 * a + side].type != BoundaryType::Outlet) continue;
+        for (int q2 = 0; q2 < n[e2]; ++q2)
+          for (int q1 = 0; q1 < n[e1]; ++q1) {
+            int face[3], cell[3];
+            face[a] = side == 0 ? 0 : n[a];
+            cell[a] = side == 0 ? 0 : n[a] - 1;
+            face[e1] = cell[e1] = q1;
+            face[e2] = cell[e2] = q2;
+            const long c = lay.idx(cell[0], cell[1], cell[2]);
+            if (!fluid[c]) continue;
+            const long g = side == 0 ? c - lay.s[a] : lay.idx(face[0], face[1], face[2]);
+            mg_b[mg.index(cell[0], cell[1], cell[2])] += T[a][mg.index(face[0], face[1], face[2])] * p_open[g];
+          }
+      }
+    }
+  }
   const auto& ps = settings.pressure;
   const auto st = mg.solve(mg_b, mg_x, mg_w, ps.tolerance, ps.max_iterations, ps.method == "mgpcg");
   stats.pressure_iterations = st.iterations;
@@ -125,6 +148,12 @@ void FlowSolver::Impl::project(double dt, double u_ref, bool with_sources) {
       }
   }
   stats.max_change = change;
+  // The entering velocities of this step set the open faces' pressure for the next solve (and the
+  // ghosts that pressure_at() and the coupling's pressure gradient read until then).
+  if (settings.outlet_total_pressure) {
+    update_open_pressure();
+    fill_pressure_ghosts(p);
+  }
 }
 
 double FlowSolver::Impl::divergence_norm(double dt, double u_ref) const {

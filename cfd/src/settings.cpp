@@ -145,6 +145,13 @@ Settings read_settings(config::Section root) {
       "smoothing_sweeps", 2, {"", "Red-black Gauss-Seidel sweeps before and after each coarse-grid correction.",
                               Range::between(1, 8)});
 
+  st.outlet_total_pressure =
+      air.choice("open_boundary_inflow", "static_pressure", {"static_pressure", "total_pressure"},
+                 {"", "Where air enters through an outlet face: static_pressure holds p = 0 there (air "
+                      "is drawn in freely; a through-flow between open faces is not damped); "
+                      "total_pressure holds p + rho u^2 / 2 = 0, so that entrained air starts from rest "
+                      "(OpenFOAM's totalPressure / pressureInletOutletVelocity; use it for a box open on "
+                      "all sides around jets)."}) == "total_pressure";
   auto bs = air.section("boundaries", "Boundary condition of each domain face.");
   for (int f = 0; f < 6; ++f) {
     auto b = bs.section(kFaceNames[f], "One face of the air domain.");

@@ -115,6 +115,10 @@ struct FlowSolver::Impl {
   std::vector<double> mg_b, mg_x, mg_w, cell_h_over_v;  // MG layout
   bool has_dirichlet = false;
   bool has_open_faces = false;
+  // Pressure held at open boundary faces (padded layout, at the ghost cell beyond each face; Pa):
+  // 0, or -rho u_n^2 / 2 where air enters (settings.outlet_total_pressure), from the velocity of the
+  // last step.
+  std::vector<double> p_open;
 
   std::unique_ptr<AdvectionScheme> advection;
   std::unique_ptr<ImplicitDiffusion> implicit;  // when settings.implicit_diffusion
@@ -144,6 +148,7 @@ struct FlowSolver::Impl {
   // boundary.cpp
   void fill_ghosts(VelocityField& v) const;
   void fill_pressure_ghosts(std::vector<double>& q) const;
+  void update_open_pressure();  // p_open from u (total-pressure open faces only)
   // momentum.cpp
   void add_diffusion_and_sources(double dt, VelocityField& out, bool explicit_diffusion) const;
   void apply_patch_sources(double dt, VelocityField& out) const;

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -105,6 +106,55 @@ TEST(CfdSolver, ResumedRunEqualsUninterruptedRun) {
     EXPECT_EQ(snapshot(straight), snapshot(resumed)) << scheme;
     EXPECT_EQ(straight.time(), resumed.time());
   }
+}
+
+// Open faces holding the total pressure: entering air starts from rest, p = -rho u_n^2 / 2 at the
+// face it enters by (Bernoulli along the streamline from the still surroundings). A uniform stream
+// through a box open at both ends (slip sides: a 1D column of air) then meets an adverse pressure
+// difference rho U^2 / 2 over the box length L and slows as rho L dU/dt = -rho U^2 / 2,
+// U(t) = U0 / (1 + U0 t / (2 L)); with the static pressure held at 0 nothing resists it.
+TEST(CfdSolver, TotalPressureOpenFacesDampAThroughFlow) {
+  auto mean_u = [](bool total) {
+    Settings s;
+    s.domain_min = Vec3(0, 0, 0);
+    s.domain_max = Vec3(0.1, 0.05, 0.05);
+    s.axes = {AxisSpec{20}, AxisSpec{10}, AxisSpec{10}};
+    for (auto& b : s.boundaries) b.type = BoundaryType::Slip;
+    s.boundaries[0].type = s.boundaries[1].type = BoundaryType::Outlet;
+    s.initial_velocity = Vec3(2, 0, 0);
+    s.convection = "semi_lagrangian";
+    s.time.cfl = 1.0;
+    s.outlet_total_pressure = total;
+    FlowSolver air(s);
+    air.advance(0.2);
+    double sum = 0.0;
+    for (int c = 0; c < air.grid().cell_count(); ++c) sum += air.cell_velocity(c).x();
+    // The pressure next to the inflow face (first cell, h/2 inside): -rho u^2 / 2 of the air
+    // entering there, less the rise over h/2 of the box length.
+    const double u_in = air.face_velocity(0, 0, 5, 5);
+    const double p_face = air.cell_pressure(air.grid().cell_index(0, 5, 5));
+    return std::array<double, 3>{sum / air.grid().cell_count(), u_in, p_face};
+  };
+  const auto stat = mean_u(false), total = mean_u(true);
+  EXPECT_NEAR(stat[0], 2.0, 1e-6);
+  const double expected = 2.0 / (1.0 + 2.0 * 0.2 / (2 * 0.1));  // 0.667 m/s
+  EXPECT_NEAR(total[0], expected, 0.1 * expected);
+  EXPECT_NEAR(total[2], -0.5 * 1.204 * total[1] * total[1], 0.1 * 0.5 * 1.204 * total[1] * total[1]);
+}
+
+TEST(CfdSolver, ResumedRunWithTotalPressureFacesEqualsUninterruptedRun) {
+  Settings s = box_settings("semi_lagrangian_maccormack");
+  s.outlet_total_pressure = true;
+  FlowSolver straight(s, box_parts());
+  run(straight, 8);
+  ArchiveWriter w;
+  straight.save_state(w);
+  run(straight, 8);
+  FlowSolver resumed(s, box_parts());
+  ArchiveReader r(w.bytes());
+  resumed.load_state(r);
+  run(resumed, 8);
+  EXPECT_EQ(snapshot(straight), snapshot(resumed));
 }
 
 TEST(CfdSolver, CheckpointOfAnotherGridIsRefused) {

@@ -92,6 +92,11 @@ struct Settings {
   OutputSettings output;
   Vec3 initial_velocity = Vec3::Zero();
   std::vector<InletPatchSpec> inlets;
+  // Open faces where air enters: false holds the static pressure at 0 (air enters freely, which
+  // leaves a through-flow between open faces undamped); true holds the total pressure at 0, so
+  // entering air starts from rest, p = -rho u_n^2 / 2 (OpenFOAM's totalPressure with
+  // pressureInletOutletVelocity: the usual set-up for jets entraining ambient air).
+  bool outlet_total_pressure = false;
 
   double kinematic_viscosity() const { return viscosity / density; }
 };
