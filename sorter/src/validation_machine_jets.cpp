@@ -96,6 +96,7 @@ Flight fly(double d, bool fire, double cell, double y_offset = 0.0, int shape_k 
     as.axes[a].cells = static_cast<int>(std::lround((as.domain_max[a] - as.domain_min[a]) / cell));
   for (auto& b : as.boundaries) b.type = cfd::BoundaryType::Outlet;
   as.convection = "semi_lagrangian";
+  as.outlet_total_pressure = true;  // as in scenarios/s1.yaml: entrained air starts from rest
   as.pressure.tolerance = 1e-6;
   cfd::FlowSolver air(as, machine.parts());
   std::vector<coupling::NozzleGeometry> nozzles;
