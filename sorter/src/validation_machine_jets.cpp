@@ -47,6 +47,7 @@ std::string num(double x) {
 
 struct Flight {
   std::string hopper;        // where it landed ("" when lost or still flying)
+  bool reached_splitter = false;
   double z_at_splitter = 0;  // m, centre height when crossing the splitter's x
   double bottom_at_splitter = 0;  // m, lowest point of the cluster then
   double z_at_probe = 0;     // m, centre height when crossing kProbeX (past the jets, before the splitter)
@@ -157,6 +158,7 @@ Flight fly(double d, bool fire, double cell, double y_offset = 0.0, int shape_k 
     }
     if (!crossed && s.position.x() >= x_split) {
       crossed = true;
+      out.reached_splitter = true;
       out.z_at_splitter = s.position.z();
       out.bottom_at_splitter = world.particle_bounds(world.index_of(0)).lo.z();
     }
@@ -167,8 +169,10 @@ Flight fly(double d, bool fire, double cell, double y_offset = 0.0, int shape_k 
 std::string describe(const Flight& f, double d) {
   return "brick cluster " + num(d * 1e3) + " mm from the belt at 1.1 m/s; " + std::to_string(f.activations) +
          " activation(s) of " + num(f.duration * 1e3) + " ms, effective jet " + num(f.jet_velocity) +
-         " m/s; centre " + num((f.z_at_splitter - f.tip_z) * 1e3) +
-         " mm above the splitter tip at its x; leaving the air box at (vx, vz) = (" + num(f.vx) + ", " +
+         " m/s; " +
+         (f.reached_splitter ? "centre " + num((f.z_at_splitter - f.tip_z) * 1e3) + " mm above the splitter tip at its x"
+                             : std::string("it did not reach the splitter's x (met the plate below the tip)")) +
+         "; leaving the air box at (vx, vz) = (" + num(f.vx) + ", " +
          num(f.vz) + ") m/s; landed: " + (f.hopper.empty() ? std::string("nowhere") : f.hopper);
 }
 
@@ -270,12 +274,17 @@ std::vector<validation::Result> ejection_map() {
         ++shots;
         carried += fl.hopper == Machine::reject_hopper;
         if (fl.hopper != Machine::reject_hopper)
-          missed += "; missed at offset " + num(f) + " pitch, shape " + std::to_string(k) + ": centre " +
-                    num((fl.z_at_splitter - fl.tip_z) * 1e3) + " mm (lowest point " +
-                    num((fl.bottom_at_splitter - fl.tip_z) * 1e3) + " mm) above the tip, landed " +
-                    (fl.hopper.empty() ? std::string("nowhere") : fl.hopper);
-        clearance += fl.z_at_splitter - fl.tip_z;
-        worst = std::min(worst, fl.z_at_splitter - fl.tip_z);
+          missed += "; missed at offset " + num(f) + " pitch, shape " + std::to_string(k) + ": " +
+                    (fl.reached_splitter ? "centre " + num((fl.z_at_splitter - fl.tip_z) * 1e3) +
+                                               " mm (lowest point " +
+                                               num((fl.bottom_at_splitter - fl.tip_z) * 1e3) + " mm) above the tip"
+                                         : "centre at z = " + num(fl.z_at_probe * 1e3) + " mm at x = " +
+                                               num(kProbeX * 1e3) + " mm, short of the splitter's x") +
+                    ", landed " + (fl.hopper.empty() ? std::string("nowhere") : fl.hopper);
+        if (fl.reached_splitter) {
+          clearance += fl.z_at_splitter - fl.tip_z;
+          worst = std::min(worst, fl.z_at_splitter - fl.tip_z);
+        }
       }
     out.push_back(validation::compare(
         "machine_jet_ejection_map_" + num(d * 1e3) + "mm", double(carried) / shots, 1.0, 0.1,
