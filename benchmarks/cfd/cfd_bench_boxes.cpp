@@ -114,6 +114,7 @@ int sorterbox(int argc, char** argv) {
   for (int d = 0; d < 3; ++d)
     s.axes[d].cells = std::max(1, static_cast<int>(std::lround((s.domain_max[d] - s.domain_min[d]) / h)));
   for (auto& b : s.boundaries) b.type = BoundaryType::Outlet;
+  s.outlet_total_pressure = true;  // as scenarios/s1.yaml (air.open_boundary_inflow: total_pressure)
   s.convection = sarg(argc, argv, "--scheme", "semi_lagrangian_maccormack");
   s.time.adaptive = false;
   s.time.fixed_dt = dt;
