@@ -83,7 +83,6 @@ Run blow(dem::World& world, double U, double duration, double average_over, doub
   Settings cs;
   cs.enabled = true;
   cs.drag_model = "gidaspow";
-  if (std::getenv("NOBC")) cs.blockage_correction = false;
   NozzleController controller(0, ValveSettings{});
   CoupledSimulation sim(cs, world, &air, {}, JetSettings{}, controller);
   const double t0 = world.time(), t_avg = t0 + duration - average_over;
@@ -92,11 +91,6 @@ Run blow(dem::World& world, double U, double duration, double average_over, doub
   long long last = -1;
   while (world.time() < t0 + duration - 0.5 * world.time_step()) {
     sim.step();
-    if (std::getenv("BED_DEBUG") && sim.stats().intervals != last && sim.stats().intervals % 20 == 0)
-      std::fprintf(stderr, "t %.5f int %lld dt %.3g n %d cpl %d minEps %.3f umax %.3g drag %.3g %.3g %.3g\n", world.time(),
-                   sim.stats().intervals, sim.stats().interval, sim.stats().interval_steps,
-                   sim.stats().coupled_particles, sim.stats().min_void_fraction, air.last_step().max_velocity,
-                   sim.stats().drag.x(), sim.stats().drag.y(), sim.stats().drag.z());
     if (world.time() < t_avg || sim.stats().intervals == last) continue;
     last = sim.stats().intervals;
     const double pa = layer_pressure(air, z_a), pb = layer_pressure(air, z_b);
@@ -106,41 +100,6 @@ Run blow(dem::World& world, double U, double duration, double average_over, doub
   }
   r.core_gradient /= weight;
   r.total_drop /= weight;
-  if (std::getenv("BED_DEBUG")) {
-    const auto& g = air.grid();
-    double e = 0, eu = 0, u = 0;
-    int n = 0;
-    for (int c = 0; c < g.cell_count(); ++c) {
-      const double z = g.cell_centre(c).z();
-      if (z < z_a || z > z_b) continue;
-      e += air.void_fraction()[c];
-      eu += air.void_fraction()[c] * air.cell_velocity(c).z();
-      u += air.cell_velocity(c).z();
-      ++n;
-    }
-    double fz = 0, expect = 0, ep = 0, wz = 0;
-    int np = 0;
-    auto model = make_drag_model("gidaspow");
-    for (std::size_t i = 0; i < world.particle_count(); ++i) {
-      const auto ps = world.particle(i);
-      const double z = ps.position.z();
-      if (z < z_a || z > z_b) continue;
-      fz += sim.particle_forces()[i].z();
-      DragInput in;
-      in.diameter = kD;
-      in.void_fraction = sim.particle_void_fractions()[i];
-      const Vec3 w = air.velocity_at(ps.position) - ps.velocity;
-      in.slip_speed = w.norm();
-      expect += model->coefficient(in) * M_PI / 6 * kD * kD * kD * w.z();
-      ep += in.void_fraction;
-      wz += w.z();
-      ++np;
-    }
-    std::fprintf(stderr, "core particles %d: mean eps felt %.4f, mean slip %.4g, drag from law %.4g N/m3\n", np, ep / np, wz / np,
-                 expect / (4 * kHalf * kHalf * (z_b - z_a)));
-    std::fprintf(stderr, "U %.4g: core eps field %.4f, eps u %.4g, u %.4g (U/eps %.4g); particle force/vol %.4g, grad %.4g\n",
-                 U, e / n, eu / n, u / n, U / (e / n), fz / (4 * kHalf * kHalf * (z_b - z_a)), r.core_gradient);
-  }
   return r;
 }
 }  // namespace
@@ -196,7 +155,7 @@ std::vector<validation::Result> fluidised_bed_case(bool full) {
                           " mm, core eps " + num(eps) + " (" + num(z_a * 1e3) + "-" + num(z_b * 1e3) +
                           " mm), U_mf " + num(U_mf) + " m/s, 4 mm air cells, gidaspow drag";
   std::vector<validation::Result> out;
-  const std::vector<double> below = full && !std::getenv("BED_QUICK") ? std::vector<double>{0.25, 0.5, 0.75} : std::vector<double>{0.5};
+  const std::vector<double> below = full ? std::vector<double>{0.25, 0.5, 0.75} : std::vector<double>{0.5};
   for (double f : below) {
     const double U = f * U_mf;
     const Run r = blow(world, U, 0.05, 0.01, z_a, z_b);
@@ -206,7 +165,7 @@ std::vector<validation::Result> fluidised_bed_case(bool full) {
         "(1-eps)/(eps^3 d)",
         "Pa/m", 0.0, bed + "; U = " + num(U) + " m/s"));
   }
-  if (full && !std::getenv("BED_QUICK"))
+  if (full)
     // The bed slugs in this 32 mm (16 d) column: the drop swings by +-30 % over cycles of ~0.15 s,
     // so it is averaged over 0.45 s (three cycles) after 0.15 s of start-up. Measured 2026-12-13:
     // 1.5 U_mf 514 Pa (0.89 of the weight, averaged over 0.65 s of a 0.8 s run), 2 U_mf 570-586 Pa

@@ -88,10 +88,12 @@ TEST(CfdSolver, SameSettingsAndThreadsGiveBitIdenticalResults) {
   }
 }
 
+// Also with total-pressure open faces, whose boundary pressure follows from the restored velocity.
 TEST(CfdSolver, ResumedRunEqualsUninterruptedRun) {
-  for (const std::string scheme : {"tvd_van_leer", "semi_lagrangian_maccormack"}) {
-    Settings s = box_settings(scheme);
-    s.implicit_diffusion = scheme == "tvd_van_leer";
+  for (const std::string variant : {"tvd_van_leer", "semi_lagrangian_maccormack", "total_pressure"}) {
+    Settings s = box_settings(variant == "total_pressure" ? "semi_lagrangian_maccormack" : variant);
+    s.implicit_diffusion = variant == "tvd_van_leer";
+    s.outlet_total_pressure = variant == "total_pressure";
     FlowSolver straight(s, box_parts());
     run(straight, 8);
     ArchiveWriter w;
@@ -103,7 +105,7 @@ TEST(CfdSolver, ResumedRunEqualsUninterruptedRun) {
     resumed.load_state(r);
     EXPECT_TRUE(r.at_end());
     run(resumed, 8);
-    EXPECT_EQ(snapshot(straight), snapshot(resumed)) << scheme;
+    EXPECT_EQ(snapshot(straight), snapshot(resumed)) << variant;
     EXPECT_EQ(straight.time(), resumed.time());
   }
 }
@@ -140,21 +142,6 @@ TEST(CfdSolver, TotalPressureOpenFacesDampAThroughFlow) {
   const double expected = 2.0 / (1.0 + 2.0 * 0.2 / (2 * 0.1));  // 0.667 m/s
   EXPECT_NEAR(total[0], expected, 0.1 * expected);
   EXPECT_NEAR(total[2], -0.5 * 1.204 * total[1] * total[1], 0.1 * 0.5 * 1.204 * total[1] * total[1]);
-}
-
-TEST(CfdSolver, ResumedRunWithTotalPressureFacesEqualsUninterruptedRun) {
-  Settings s = box_settings("semi_lagrangian_maccormack");
-  s.outlet_total_pressure = true;
-  FlowSolver straight(s, box_parts());
-  run(straight, 8);
-  ArchiveWriter w;
-  straight.save_state(w);
-  run(straight, 8);
-  FlowSolver resumed(s, box_parts());
-  ArchiveReader r(w.bytes());
-  resumed.load_state(r);
-  run(resumed, 8);
-  EXPECT_EQ(snapshot(straight), snapshot(resumed));
 }
 
 TEST(CfdSolver, CheckpointOfAnotherGridIsRefused) {
