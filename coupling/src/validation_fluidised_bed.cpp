@@ -170,9 +170,11 @@ std::vector<validation::Result> fluidised_bed_case(bool full) {
     // so it is averaged over 0.45 s (three cycles) after 0.15 s of start-up. Measured 2026-12-13:
     // 1.5 U_mf 514 Pa (0.89 of the weight, averaged over 0.65 s of a 0.8 s run), 2 U_mf 570-586 Pa
     // (0.99-1.01), 2.5 U_mf 630 Pa (1.09). Only 2 U_mf is within 5 %; below it the bed is not yet
-    // fully carried, above it the drop overshoots. Neither cause was examined (wall friction of a
-    // slugging bed in a narrow column, and slugs reaching the top of the 120 mm box, are the usual
-    // suspects); the case checks the plateau at 2 U_mf and says so.
+    // fully carried, above it the drop overshoots. Tried later the same day: side
+    // walls without friction (particle-wall friction and rolling friction 0) leave 1.5 U_mf at 509 Pa
+    // (0.88) and bring 2.5 U_mf from 630 to 534 Pa (0.92), so wall friction makes the overshoot but
+    // not the shortfall; the distributor one cell above the inflow face instead of three spoils
+    // Ergun (-23 %) and was dropped. The case checks the plateau at 2 U_mf and says so.
     for (double f : {2.0}) {
       const double U = f * U_mf;
       const Run r = blow(world, U, 0.6, 0.45, z_a, z_b);
