@@ -40,9 +40,9 @@ class SemiLagrangian final : public AdvectionScheme {
   double default_cfl() const override { return 2.0; }
 
   void advect(FlowSolver::Impl& s, double dt, VelocityField& out) override {
-    backward<0>(s, dt, out);
-    backward<1>(s, dt, out);
-    backward<2>(s, dt, out);
+    backward<0>(s, dt, out, maccormack_);
+    backward<1>(s, dt, out, maccormack_);
+    backward<2>(s, dt, out, maccormack_);
     if (!maccormack_) return;
     s.fill_ghosts(out);
     correct<0>(s, dt, out);
@@ -52,8 +52,9 @@ class SemiLagrangian final : public AdvectionScheme {
 
  private:
   // out = u(x - dt u(x)); the corner range goes to the scratch arrays for the limiter.
+  // The corner range is only formed for the MacCormack limiter (14 comparisons per face otherwise lost).
   template <int A>
-  static void backward(FlowSolver::Impl& s, double dt, VelocityField& out) {
+  static void backward(FlowSolver::Impl& s, double dt, VelocityField& out, bool corner_range) {
     const auto& lay = s.lay;
     const double* phi = s.u[A].data();
     double* o = out[A].data();
@@ -77,7 +78,8 @@ class SemiLagrangian final : public AdvectionScheme {
           double x[3];
           for (int d = 0; d < 3; ++d)
             x[d] = (d == A ? s.ax[d].node(ijk[d]) : s.ax[d].centre(ijk[d])) - dt * v[d];
-          o[f] = detail::trilinear(phi, lay, s.ax.data(), A, x, lo + f, hi + f);
+          o[f] = corner_range ? detail::trilinear(phi, lay, s.ax.data(), A, x, lo + f, hi + f)
+                              : detail::trilinear(phi, lay, s.ax.data(), A, x);
         }
       }
   }

@@ -71,11 +71,6 @@ int Grid::cell_of(const Vec3& p) const {
   return cell_index(locate(0, p.x()), locate(1, p.y()), locate(2, p.z()));
 }
 
-double Grid::cell_volume(int c) const {
-  const auto ijk = cell_ijk(c);
-  return width(0, ijk[0]) * width(1, ijk[1]) * width(2, ijk[2]);
-}
-
 Vec3 Grid::cell_centre(int c) const {
   const auto ijk = cell_ijk(c);
   return {centre(0, ijk[0]), centre(1, ijk[1]), centre(2, ijk[2])};

@@ -54,7 +54,6 @@ void FlowSolver::Impl::add_diffusion_and_sources(double dt, VelocityField& out, 
     if (!any_source) continue;
     // Momentum source: each cell's force S V goes to its faces along a by the shares (all of it to
     // the open face next to a wall), so the force on the air is exactly sum_cells S V.
-    const int e1 = (a + 1) % 3, e2 = (a + 2) % 3;
 #pragma omp parallel for collapse(2) schedule(static) if (parallel)
     for (int k = 0; k < nz; ++k)
       for (int j = 0; j < ny; ++j) {
@@ -62,19 +61,18 @@ void FlowSolver::Impl::add_diffusion_and_sources(double dt, VelocityField& out, 
         for (int i = 0; i < nx; ++i) {
           const long f = base + i;
           if (st[f] != kActive) continue;
-          int ijk[3] = {i, j, k};
           int hi[3] = {i, j, k}, lo[3] = {i, j, k};
           lo[a] -= 1;
           if (lo[a] < 0) lo[a] += n[a];  // only reached on periodic axes (face 0 is active)
           const int ch = grid.cell_index(hi[0], hi[1], hi[2]);
           const int cl = grid.cell_index(lo[0], lo[1], lo[2]);
+          // Most faces are far from every particle: nothing to add (and no cell volumes to form).
+          if (source[ch][a] == 0.0 && source[cl][a] == 0.0) continue;
+          const double vol_h = grid.width(0, hi[0]) * grid.width(1, hi[1]) * grid.width(2, hi[2]);
+          const double vol_l = grid.width(0, lo[0]) * grid.width(1, lo[1]) * grid.width(2, lo[2]);
           const long ph = lay.idx(hi[0], hi[1], hi[2]), pl = lay.idx(lo[0], lo[1], lo[2]);
-          const double force = share_lo[a][ph] * source[ch][a] * grid.cell_volume(ch) +
-                               share_hi[a][pl] * source[cl][a] * grid.cell_volume(cl);
+          const double force = share_lo[a][ph] * source[ch][a] * vol_h + share_hi[a][pl] * source[cl][a] * vol_l;
           o[f] += dt * force / (rho * eps_face[a][f] * face_volume[a][f]);
-          (void)ijk;
-          (void)e1;
-          (void)e2;
         }
       }
   }

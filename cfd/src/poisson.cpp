@@ -61,6 +61,7 @@ void Multigrid::build_level_storage(Level& L) {
   L.inv_diag.assign(L.size, 0.0);
   L.x.assign(L.size, 0.0);
   L.b.assign(L.size, 0.0);
+  L.residual.assign(L.size, 0.0);
   L.xv = L.x.data();
   L.bv = L.b.data();
 }
@@ -317,6 +318,19 @@ void Multigrid::restrict_residual(Level& f, Level& c) {
   const double* dg = f.diag.data();
   const double* x = f.xv;
   const double* b = f.bv;
+  double* r = f.residual.data();
+  const int nx = f.n[0], ny = f.n[1], nz = f.n[2];
+#pragma omp parallel for collapse(2) schedule(static) if (f.parallel)
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j) {
+      const long base = f.idx(0, j, k);
+      for (int i = 0; i < nx; ++i) {
+        const long q = base + i;
+        const double res = b[q] - (dg[q] * x[q] - (tx[q] * x[q - 1] + tx[q + 1] * x[q + 1] + ty[q] * x[q - s1] +
+                                                   ty[q + s1] * x[q + s1] + tz[q] * x[q - s2] + tz[q + s2] * x[q + s2]));
+        r[q] = dg[q] == 0.0 ? 0.0 : res;  // cells outside the problem add nothing
+      }
+    }
   const int cnx = c.n[0], cny = c.n[1], cnz = c.n[2];
 #pragma omp parallel for collapse(2) schedule(static) if (f.parallel)
   for (int K = 0; K < cnz; ++K)
@@ -327,13 +341,10 @@ void Multigrid::restrict_residual(Level& f, Level& c) {
         const int i0 = c.coarsened[0] ? 2 * I : I, i1 = c.coarsened[0] ? std::min(2 * I + 1, f.n[0] - 1) : I;
         double sum = 0.0;
         for (int k = k0; k <= k1; ++k)
-          for (int j = j0; j <= j1; ++j)
-            for (int i = i0; i <= i1; ++i) {
-              const long q = f.idx(i, j, k);
-              if (dg[q] == 0.0) continue;
-              sum += b[q] - (dg[q] * x[q] - (tx[q] * x[q - 1] + tx[q + 1] * x[q + 1] + ty[q] * x[q - s1] +
-                                             ty[q + s1] * x[q + s1] + tz[q] * x[q - s2] + tz[q + s2] * x[q + s2]));
-            }
+          for (int j = j0; j <= j1; ++j) {
+            const long row = f.idx(0, j, k);
+            for (int i = i0; i <= i1; ++i) sum += r[row + i];
+          }
         const long C = c.idx(I, J, K);
         c.b[C] = sum;
         c.x[C] = 0.0;

@@ -67,6 +67,7 @@ class Multigrid {
     std::array<std::vector<double>, 3> w;  // cell widths
     std::array<std::vector<double>, 3> t;
     std::vector<double> shift, diag, inv_diag, x, b;
+    std::vector<double> residual;  // scratch of restrict_residual
     // What the V-cycle works on: own x, b on coarse levels, the caller's vectors on level 0 (no copies).
     double* xv = nullptr;
     const double* bv = nullptr;
@@ -80,7 +81,8 @@ class Multigrid {
   void exchange(const Level& L, double* v) const;
   void exchange(const Level& L, std::vector<double>& v) const { exchange(L, v.data()); }
   void smooth(Level& L, int colour);
-  // Coarse right-hand side = the sum of the fine residuals b - A x over each coarse cell (fused).
+  // Coarse right-hand side = the sum of the fine residuals b - A x over each coarse cell: the residual
+  // in one contiguous pass (it vectorises), then the sums in the same order as the cells.
   void restrict_residual(Level& fine, Level& coarse);
   void prolong_add(const Level& coarse, Level& fine);
   void vcycle(int level);

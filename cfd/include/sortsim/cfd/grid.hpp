@@ -38,7 +38,10 @@ class Grid {
   int cell_of(const Vec3& p) const;
   // Index i of the cell along `axis` with node(i) <= x < node(i + 1), clamped to [0, n - 1].
   int locate(int axis, double x) const;
-  double cell_volume(int c) const;
+  double cell_volume(int c) const {
+    const auto ijk = cell_ijk(c);
+    return width(0, ijk[0]) * width(1, ijk[1]) * width(2, ijk[2]);
+  }
   Vec3 cell_centre(int c) const;
   Vec3 cell_size(int c) const;
 
