@@ -31,8 +31,14 @@ void FlowSolver::Impl::update_pressure_coefficients() {
           if (lo[a] < 0) lo[a] = periodic[a] ? n[a] - 1 : 0;
           int hi[3] = {i, j, k};
           if (hi[a] >= n[a]) hi[a] = n[a] - 1;
-          const double e = 0.5 * (eps_next[grid.cell_index(lo[0], lo[1], lo[2])] +
-                                  eps_next[grid.cell_index(hi[0], hi[1], hi[2])]);
+          double e = 0.5 * (eps_next[grid.cell_index(lo[0], lo[1], lo[2])] +
+                            eps_next[grid.cell_index(hi[0], hi[1], hi[2])]);
+          // An inlet face takes its air from outside, where there are no particles: its volume flux
+          // is the inflow velocity times the area whatever lies on the inner side (a fluidised bed
+          // resting on its distributor would otherwise get only eps times the superficial velocity).
+          if (!periodic[a] && (ijk[a] == 0 || ijk[a] == n[a]) &&
+              settings.boundaries[2 * a + (ijk[a] == n[a] ? 1 : 0)].type == BoundaryType::Inlet)
+            e = 1.0;
           const long f = lay.idx(i, j, k);
           ef[f] = e;
           if (state[a][f] == kFixed) continue;

@@ -23,7 +23,7 @@ struct KernelAxis {
   std::vector<double> nodes;  // n + 1
   int n = 0;
   bool periodic = false;
-  bool reflect_lo = false, reflect_hi = false;  // wall or slip face: mirror the kernel's tail back
+  bool reflect_lo = false, reflect_hi = false;  // wall, slip or inlet face: mirror the kernel's tail back
 };
 
 // A particle's kernel on the grid: per axis the first cell (may be < 0 or >= n on periodic axes,

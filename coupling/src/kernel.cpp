@@ -88,8 +88,10 @@ void CoupledSimulation::Impl::setup_grid() {
     a.nodes = g.nodes(d);
     a.n = g.cells(d);
     a.periodic = bc[2 * d].type == cfd::BoundaryType::Periodic && a.n >= 2;
+    // Particles cannot pass a wall, a slip face or an inlet (air flows in: a distributor, a grid):
+    // their kernel's tail comes back. At an outlet they leave, and the tail goes with them.
     auto reflects = [](cfd::BoundaryType t) {
-      return t == cfd::BoundaryType::Wall || t == cfd::BoundaryType::Slip;
+      return t == cfd::BoundaryType::Wall || t == cfd::BoundaryType::Slip || t == cfd::BoundaryType::Inlet;
     };
     a.reflect_lo = !a.periodic && reflects(bc[2 * d].type);
     a.reflect_hi = !a.periodic && reflects(bc[2 * d + 1].type);

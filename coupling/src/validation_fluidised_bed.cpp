@@ -1,4 +1,4 @@
-// Fluidised bed: a bed of 2 mm spheres (2500 kg/m^3) on a distributor in a 32 mm square column, air
+// Fluidised bed: a bed of 2 mm spheres (2500 kg/m^3) on a distributor (the inflow face) in a 32 mm square column, air
 // blown in from below at a superficial velocity U. Below minimum fluidisation the pressure gradient
 // in the core of the (fixed) bed must follow Ergun (1952) at the bed's void fraction; above it the
 // pressure drop over the whole bed must plateau at the bed's buoyant weight per area,
@@ -22,7 +22,7 @@ namespace sortsim::coupling::vcase {
 
 namespace {
 constexpr double kD = 0.002, kRhoP = 2500.0, kRhoF = 1.204, kMu = 1.81e-5, kG = 9.81;
-constexpr double kHalf = 0.016, kFloor = 0.012, kTop = 0.12;
+constexpr double kHalf = 0.016, kFloor = 0.0, kTop = 0.12;
 
 geometry::Part wall(const std::string& name, const Vec3& centre, const Vec3& u, const Vec3& v, double hu,
                     double hv) {
@@ -95,7 +95,9 @@ Run blow(dem::World& world, double U, double duration, double average_over, doub
     last = sim.stats().intervals;
     const double pa = layer_pressure(air, z_a), pb = layer_pressure(air, z_b);
     r.core_gradient += (pa - pb) / (z_b - z_a);
-    r.total_drop += layer_pressure(air, 0.004) - layer_pressure(air, kTop - 0.006);
+    // Below the bed: the first two layers of cell centres extrapolated to the inflow face.
+    const double p_floor = 1.5 * layer_pressure(air, kFloor + 0.002) - 0.5 * layer_pressure(air, kFloor + 0.006);
+    r.total_drop += p_floor - layer_pressure(air, kTop - 0.006);
     weight += 1.0;
   }
   r.core_gradient /= weight;
@@ -167,22 +169,26 @@ std::vector<validation::Result> fluidised_bed_case(bool full) {
   }
   if (full)
     // The bed slugs in this 32 mm (16 d) column: the drop swings by +-30 % over cycles of ~0.15 s,
-    // so it is averaged over 0.45 s (three cycles) after 0.15 s of start-up. Measured 2026-12-13:
-    // 1.5 U_mf 514 Pa (0.89 of the weight, averaged over 0.65 s of a 0.8 s run), 2 U_mf 570-586 Pa
-    // (0.99-1.01), 2.5 U_mf 630 Pa (1.09). Only 2 U_mf is within 5 %; below it the bed is not yet
-    // fully carried, above it the drop overshoots. Tried later the same day: side
-    // walls without friction (particle-wall friction and rolling friction 0) leave 1.5 U_mf at 509 Pa
-    // (0.88) and bring 2.5 U_mf from 630 to 534 Pa (0.92), so wall friction makes the overshoot but
-    // not the shortfall; the distributor one cell above the inflow face instead of three spoils
-    // Ergun (-23 %) and was dropped. The case checks the plateau at 2 U_mf and says so.
-    for (double f : {2.0}) {
+    // so it is averaged over 0.45 s (three cycles) after 0.15 s of start-up. The distributor is the
+    // inflow face itself (2026-12-14): with it 12 mm above the inflow, the kernel spread the lowest
+    // particles' volume below the distributor, where no particle can be, so the bottom of the bed
+    // was too dilute, felt too little drag and partly rested on the distributor: 1.5 U_mf read 0.88
+    // of the weight (0.89 with frictionless side walls too). With the distributor on the inflow face
+    // the kernel mirrors there (coupling/src/kernel.cpp) and the face carries the full superficial
+    // flux (cfd/src/projection.cpp; before, only eps U entered through a packed first cell, which is
+    // why an earlier try with the distributor one cell above the inflow spoiled Ergun by -23 %).
+    // Measured 2026-12-14: Ergun within 1.9-2.4 %, plateau 1.5 U_mf 557 Pa (0.965), 2 U_mf 601 Pa
+    // (1.040), 2.5 U_mf 662 Pa (1.145): at 2.5 U_mf the slugs are pistons that rub on the side walls
+    // (frictionless walls took that point from 1.09 to 0.92 in the earlier set-up), so it is reported,
+    // not checked.
+    for (double f : {1.5, 2.0}) {
       const double U = f * U_mf;
       const Run r = blow(world, U, 0.6, 0.45, z_a, z_b);
       out.push_back(validation::compare(
           "fluidised_bed_plateau_" + num(f) + "Umf", r.total_drop, plateau, 0.05,
           "fluidised bed: pressure drop = buoyant bed weight per area (1-eps)(rho_p - rho_f) g H "
           "(Kunii & Levenspiel, Fluidization Engineering, 1991, ch. 3)",
-          "Pa", 0.0, bed + "; U = " + num(U) + " m/s, averaged over the last 0.45 s of 0.6 s (measured at 1.5 U_mf: 0.89 of the weight, at 2.5 U_mf: 1.09; see validation_fluidised_bed.cpp)"));
+          "Pa", 0.0, bed + "; U = " + num(U) + " m/s, averaged over the last 0.45 s of 0.6 s (2.5 U_mf: 1.145 of the weight, slugs rubbing on the walls; see validation_fluidised_bed.cpp)"));
     }
   return out;
 }

@@ -327,3 +327,30 @@ TEST(CfdSolver, BadPatchesAreRefused) {
   EXPECT_THROW(air.set_void_fraction(std::vector<double>(3, 1.0)), std::invalid_argument);
   EXPECT_THROW(air.set_void_fraction(std::vector<double>(air.grid().cell_count(), 0.0)), std::invalid_argument);
 }
+
+// An inlet face takes its air from outside the domain, where there are no particles: the volume
+// flux through it is U A whatever the void fraction of the cell inside (a bed on its distributor).
+// With the cell's eps on the face instead, only eps U A entered (the fluidised bed then saw half its
+// superficial velocity when it rested on the inflow face).
+TEST(CfdSolver, InletCarriesItsVolumeFluxIntoAPackedLayer) {
+  Settings s;
+  s.domain_min = Vec3(0, 0, 0);
+  s.domain_max = Vec3(0.02, 0.02, 0.04);
+  s.axes = {AxisSpec{5}, AxisSpec{5}, AxisSpec{10}};
+  for (auto& b : s.boundaries) b.type = BoundaryType::Slip;
+  s.boundaries[4] = {BoundaryType::Inlet, Vec3(0, 0, 0.8)};
+  s.boundaries[5].type = BoundaryType::Outlet;
+  s.initial_velocity = Vec3(0, 0, 0.8);
+  FlowSolver air(s);
+  std::vector<double> eps(air.grid().cell_count(), 1.0);
+  for (int j = 0; j < 5; ++j)
+    for (int i = 0; i < 5; ++i) eps[air.grid().cell_index(i, j, 0)] = 0.45;  // a packed layer on the inlet
+  air.set_void_fraction(eps);
+  for (int k = 0; k < 30; ++k) air.step();
+  for (int j = 0; j < 5; ++j)
+    for (int i = 0; i < 5; ++i) {
+      EXPECT_NEAR(air.face_velocity(2, i, j, 10), 0.8, 1e-6);  // outlet: all of U A leaves
+      EXPECT_NEAR(air.face_velocity(2, i, j, 1), 0.8 / (0.5 * (0.45 + 1.0)), 1e-6)
+          << "the face above the layer carries eps_f u_f = U";
+    }
+}
