@@ -178,9 +178,9 @@ std::vector<validation::Result> fluidised_bed_case(bool full) {
     // flux (cfd/src/projection.cpp; before, only eps U entered through a packed first cell, which is
     // why an earlier try with the distributor one cell above the inflow spoiled Ergun by -23 %).
     // Measured 2026-12-14: Ergun within 1.9-2.4 %, plateau 1.5 U_mf 557 Pa (0.965), 2 U_mf 601 Pa
-    // (1.040), 2.5 U_mf 662 Pa (1.145): at 2.5 U_mf the slugs are pistons that rub on the side walls
-    // (frictionless walls took that point from 1.09 to 0.92 in the earlier set-up), so it is reported,
-    // not checked.
+    // (1.040), 2.5 U_mf 662 Pa (1.145): at 2.5 U_mf the slugs are pistons that rub on the side walls,
+    // which the plateau of the reference leaves out: with frictionless side walls (particle-wall
+    // friction and rolling friction 0) the same point reads 599 Pa (1.038). It is reported, not checked.
     for (double f : {1.5, 2.0}) {
       const double U = f * U_mf;
       const Run r = blow(world, U, 0.6, 0.45, z_a, z_b);
@@ -188,7 +188,7 @@ std::vector<validation::Result> fluidised_bed_case(bool full) {
           "fluidised_bed_plateau_" + num(f) + "Umf", r.total_drop, plateau, 0.05,
           "fluidised bed: pressure drop = buoyant bed weight per area (1-eps)(rho_p - rho_f) g H "
           "(Kunii & Levenspiel, Fluidization Engineering, 1991, ch. 3)",
-          "Pa", 0.0, bed + "; U = " + num(U) + " m/s, averaged over the last 0.45 s of 0.6 s (2.5 U_mf: 1.145 of the weight, slugs rubbing on the walls; see validation_fluidised_bed.cpp)"));
+          "Pa", 0.0, bed + "; U = " + num(U) + " m/s, averaged over the last 0.45 s of 0.6 s (2.5 U_mf: 1.145 of the weight, 1.038 with frictionless side walls; see validation_fluidised_bed.cpp)"));
     }
   return out;
 }
