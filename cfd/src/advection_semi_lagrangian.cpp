@@ -51,8 +51,8 @@ class SemiLagrangian final : public AdvectionScheme {
   }
 
  private:
-  // out = u(x - dt u(x)); the corner range goes to the scratch arrays for the limiter.
-  // The corner range is only formed for the MacCormack limiter (14 comparisons per face otherwise lost).
+  // out = u(x - dt u(x)); with corner_range (MacCormack only) the range of the eight interpolation
+  // corners goes to the scratch arrays for the limiter.
   template <int A>
   static void backward(FlowSolver::Impl& s, double dt, VelocityField& out, bool corner_range) {
     const auto& lay = s.lay;

@@ -68,10 +68,9 @@ void FlowSolver::Impl::add_diffusion_and_sources(double dt, VelocityField& out, 
           const int cl = grid.cell_index(lo[0], lo[1], lo[2]);
           // Most faces are far from every particle: nothing to add (and no cell volumes to form).
           if (source[ch][a] == 0.0 && source[cl][a] == 0.0) continue;
-          const double vol_h = grid.width(0, hi[0]) * grid.width(1, hi[1]) * grid.width(2, hi[2]);
-          const double vol_l = grid.width(0, lo[0]) * grid.width(1, lo[1]) * grid.width(2, lo[2]);
           const long ph = lay.idx(hi[0], hi[1], hi[2]), pl = lay.idx(lo[0], lo[1], lo[2]);
-          const double force = share_lo[a][ph] * source[ch][a] * vol_h + share_hi[a][pl] * source[cl][a] * vol_l;
+          const double force = share_lo[a][ph] * source[ch][a] * grid.cell_volume(ch) +
+                               share_hi[a][pl] * source[cl][a] * grid.cell_volume(cl);
           o[f] += dt * force / (rho * eps_face[a][f] * face_volume[a][f]);
         }
       }

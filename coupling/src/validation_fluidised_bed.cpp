@@ -1,5 +1,5 @@
-// Fluidised bed: a bed of 2 mm spheres (2500 kg/m^3) on a distributor (the inflow face) in a 32 mm square column, air
-// blown in from below at a superficial velocity U. Below minimum fluidisation the pressure gradient
+// Fluidised bed: a bed of 2 mm spheres (2500 kg/m^3) on a distributor (the inflow face) in a 32 mm
+// square column, air blown in from below at a superficial velocity U. Below minimum fluidisation the pressure gradient
 // in the core of the (fixed) bed must follow Ergun (1952) at the bed's void fraction; above it the
 // pressure drop over the whole bed must plateau at the bed's buoyant weight per area,
 // (1 - eps)(rho_p - rho_f) g H = N V_p (rho_p - rho_f) g / A. Tolerance 5 % (issue 5).
