@@ -33,10 +33,11 @@ double wall_seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-Progress::Progress(std::string label, double total, double interval_s)
+Progress::Progress(std::string label, double total, double interval_s, double start)
     : label_(std::move(label)),
       total_(total),
       interval_s_(interval_s),
+      start_done_(start),
       start_(std::chrono::steady_clock::now()),
       last_(start_),
       tty_(isatty(2) != 0) {}
@@ -49,7 +50,8 @@ void Progress::update(double done, const std::string& extra) {
   printed_ = true;
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   const double frac = total_ > 0 ? done / total_ : 0.0;
-  const double eta = frac > 0 ? elapsed * (1.0 - frac) / frac : -1.0;
+  const double since = done - start_done_;
+  const double eta = since > 0 ? elapsed * (total_ - done) / since : -1.0;
   std::fprintf(stderr, "%s%s %5.1f%% %s elapsed %s ETA %s%s", tty_ ? "\r" : "", label_.c_str(),
                100.0 * frac, extra.c_str(), format_duration(elapsed).c_str(),
                format_duration(eta).c_str(), tty_ ? "\033[K" : "\n");

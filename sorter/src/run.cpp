@@ -155,7 +155,7 @@ class Run {
   }
 
   void loop() {
-    Progress progress("run " + settings_.name, sim_.end_time());
+    Progress progress("run " + settings_.name, sim_.end_time(), 1.0, sim_.time());
     const bool labels = settings_.render.camera.labels && camera_out_->active();
     // After any checkpoint is loaded, so that a resumed run appends to the air's log and series.
     sim_.open_air_output(out_ + "/air");

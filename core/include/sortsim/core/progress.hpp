@@ -17,7 +17,9 @@ void warn(const std::string& message);  // always printed, prefixed "warning: "
 class Progress {
  public:
   // `total` in the unit of `done` (e.g. simulated seconds). Prints at most every `interval_s`.
-  Progress(std::string label, double total, double interval_s = 1.0);
+  // `start` is where this process began (a resumed run's checkpoint time): the ETA is the rate
+  // of the work done since then applied to what is left.
+  Progress(std::string label, double total, double interval_s = 1.0, double start = 0.0);
   void update(double done, const std::string& extra = "");
   void finish(const std::string& extra = "");
 
@@ -25,6 +27,7 @@ class Progress {
   std::string label_;
   double total_;
   double interval_s_;
+  double start_done_;
   std::chrono::steady_clock::time_point start_, last_;
   bool tty_;
   bool printed_ = false;
