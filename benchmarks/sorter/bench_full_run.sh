@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# The sorter in the loop end to end (issue 6): wall time and real-time factor of `sortsim run`,
+# broken down by part (results.json's wall_s: dem, cfd, coupling, render, sorter, output), with the
+# run's TNR/TPR (deterministic for a scenario, seed and thread count: a change there is a change of
+# results, not noise).
+#
+# Default: S1 with predictive tracking for FEED_S seconds of feeding (1 s; 0.3 s with
+# SORTSIM_BENCH_QUICK=1), drain included, THREADS OpenMP threads (1).
+# SORTSIM_BENCH_FULL=1: the whole of S1 and S2 (30 s of feed each). That takes hours on this 2-core
+# machine (S2: ~2.7 h per run on one core), so it is opt-in, and benchmarks/run needs --timeout.
+# SORTSIM_BENCH_RESULTS=DIR[:DIR...]: report runs made earlier (the folders holding their
+# results.json) instead of running anything, e.g. full runs made in the background. Their wall
+# times include whatever else the machine did meanwhile (and any time the run was stopped with
+# SIGSTOP), so compare them with care; the part shares hold better than the totals.
+# Env: SORTSIM_EXE (default build/sortsim), ALGORITHM (predictive-tracking), THREADS (1).
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+root="$(cd "$here/../.." && pwd)"
+exe="${SORTSIM_EXE:-$root/build/sortsim}"
+quick="${SORTSIM_BENCH_QUICK:-0}"
+full="${SORTSIM_BENCH_FULL:-0}"
+FEED_S="${FEED_S:-$([[ "$quick" == 1 ]] && echo 0.3 || echo 1)}"
+ALGORITHM="${ALGORITHM:-predictive-tracking}"
+THREADS="${THREADS:-1}"
+command -v jq > /dev/null || { echo "bench_full_run: jq missing (scripts/install-deps.sh)" >&2; exit 1; }
+
+# One results.json -> JSON lines. $2: the benchmark's name.
+report() {
+  jq -c --arg bench "$2" '
+    def line($metric; $value; $unit): {bench: $bench, metric: $metric, value: $value, unit: $unit,
+      peer: null, peer_value: null, ratio: null};
+    line("wall_s"; .wall_s.total; "s") + {simulated_s, particles: .particles_inserted},
+    line("real_time_factor"; (.wall_s.total / .simulated_s); "s/s"),
+    (.wall_s | to_entries[] | select(.key != "total") | line("wall_" + .key + "_s"; .value; "s")),
+    line("tnr"; .tnr; "1"), line("tpr"; .tpr; "1"), line("lost"; .counts.lost; "particles")' "$1/results.json"
+}
+
+if [[ -n "${SORTSIM_BENCH_RESULTS:-}" ]]; then
+  IFS=: read -r -a dirs <<< "$SORTSIM_BENCH_RESULTS"
+  for d in "${dirs[@]}"; do
+    [[ -r "$d/results.json" ]] || { echo "bench_full_run: $d/results.json not readable" >&2; exit 1; }
+    name="$(jq -r '"run_" + .scenario + "_" + .algorithm + "_seed" + (.seed | tostring)' "$d/results.json")"
+    report "$d" "$name"
+  done
+  exit 0
+fi
+
+[[ -x "$exe" ]] || { echo "bench_full_run: $exe not built (make sortsim)" >&2; exit 1; }
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+if [[ "$full" == 1 ]]; then
+  cases=("s1:" "s2:")
+else
+  cases=("s1:$FEED_S")
+fi
+for c in "${cases[@]}"; do
+  scenario="${c%%:*}" feed="${c#*:}"
+  args=(run "$root/scenarios/$scenario.yaml" --algorithm "$ALGORITHM" --out "$work/$scenario" -q)
+  name="run_${scenario}_${ALGORITHM}_t${THREADS}"
+  if [[ -n "$feed" ]]; then
+    args+=(--duration "$feed")
+    name+="_feed${feed}s"
+  fi
+  OMP_NUM_THREADS="$THREADS" "$exe" "${args[@]}" >&2
+  report "$work/$scenario" "$name"
+done
