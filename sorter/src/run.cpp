@@ -29,7 +29,8 @@ namespace fs = std::filesystem;
 namespace {
 
 // Bumped when the layout changes, so that an older checkpoint is refused rather than misread.
-constexpr std::uint64_t kCheckpointMagic = 0x534F525453494D32ull;  // "SORTSIM2"
+constexpr std::uint64_t kCheckpointMagic = 0x534F525453494D33ull;  // "SORTSIM3": with the wall times
+constexpr std::uint64_t kCheckpointMagicWithoutWallTimes = 0x534F525453494D32ull;  // "SORTSIM2"
 
 std::string default_out_dir(const std::string& name) {
   const std::time_t now = std::time(nullptr);
@@ -109,7 +110,11 @@ class Run {
   void load_checkpoint(const std::string& path) {
     const std::string bytes = io::read_file(path);
     ArchiveReader in(std::vector<char>(bytes.begin(), bytes.end()));
-    if (in.read<std::uint64_t>() != kCheckpointMagic)
+    const auto magic = in.read<std::uint64_t>();
+    if (magic == kCheckpointMagicWithoutWallTimes)
+      throw std::runtime_error("'" + path + "' is a checkpoint of an older sortsim (format 2, before the wall "
+                               "times were kept in it): resume it with the version that wrote it");
+    if (magic != kCheckpointMagic)
       throw std::runtime_error("'" + path + "' is not a checkpoint of this sortsim version (or not a checkpoint at all)");
     sim_.load_state(in);
     algorithm_->load_state(in);
@@ -120,6 +125,14 @@ class Run {
     in.read(next_vtk_);
     in.read(next_checkpoint_);
     in.read(frames_);
+    // The wall time spent up to the checkpoint, so that results.json covers the whole run (work
+    // redone after a kill, between the checkpoint and the kill, is not counted twice).
+    in.read(wall_before_);
+    const auto parts = in.read<std::uint64_t>();
+    for (std::uint64_t i = 0; i < parts; ++i) {
+      const auto name = in.read<std::string>();
+      timers_.add(name, in.read<double>());
+    }
     info("resumed at t = " + config::format_double(sim_.time()) + " s");
   }
 
@@ -135,6 +148,12 @@ class Run {
     out.write(next_vtk_);
     out.write(next_checkpoint_);
     out.write(frames_);
+    out.write(wall_before_ + wall_seconds_since(start_));
+    out.write<std::uint64_t>(timers_.all().size());
+    for (const auto& [name, seconds] : timers_.all()) {
+      out.write(name);
+      out.write(seconds);
+    }
     fs::create_directories(out_ + "/" + folder);
     const auto& b = out.bytes();
     io::write_file_atomic(out_ + "/" + folder + "/state.bin", std::string(b.begin(), b.end()));
@@ -255,7 +274,9 @@ class Run {
     io::write_file_atomic(path, std::string(png.begin(), png.end()));
   }
 
-  std::string finish(double wall_total) {
+  // Wall seconds of the whole run: this process's and, when resumed, those before the checkpoint.
+  std::string finish() {
+    const double wall_total = wall_before_ + wall_seconds_since(start_);
     sim_.controller().retire(std::numeric_limits<double>::infinity());
     camera_out_->close();
     if (scene_video_) scene_video_->close();
@@ -303,6 +324,8 @@ class Run {
   }
 
  private:
+  // First, so that the wall time includes building the simulation.
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   std::string out_;
   WallTimers timers_;
   ScenarioSettings settings_;
@@ -319,12 +342,12 @@ class Run {
   std::vector<long long> sample_frames_;
   double next_vtk_ = 0.0, next_checkpoint_ = 0.0;
   long long frames_ = 0;
+  double wall_before_ = 0.0;
 };
 
 }  // namespace
 
 RunSummary run_scenario(const RunOptions& o) {
-  const auto t0 = std::chrono::steady_clock::now();
   RunSummary summary;
   if (!o.resume_dir.empty()) {
     // The folder's own resolved scenario is the run's definition; other options would change it.
@@ -350,7 +373,7 @@ RunSummary run_scenario(const RunOptions& o) {
     else
       info("no checkpoint in " + o.resume_dir + ": starting from the beginning");
     run.loop();
-    summary.results_json = run.finish(wall_seconds_since(t0));
+    summary.results_json = run.finish();
     fs::remove_all(o.resume_dir + "/checkpoint");
     summary.completed = true;
     return summary;
@@ -362,7 +385,7 @@ RunSummary run_scenario(const RunOptions& o) {
   io::prepare_output_dir(summary.out_dir, o.force);
   run.open_outputs(summary.out_dir, scenario, false);
   run.loop();
-  summary.results_json = run.finish(wall_seconds_since(t0));
+  summary.results_json = run.finish();
   fs::remove_all(summary.out_dir + "/checkpoint");
   summary.completed = true;
   return summary;

@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -90,13 +91,22 @@ TEST_F(EndToEnd, SortsAndAKilledRunResumesExactly) {
   while (!fs::exists(ckpt) && std::chrono::steady_clock::now() - t0 < std::chrono::minutes(5))
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   ASSERT_TRUE(fs::exists(ckpt)) << read(log);
+  const double wall_to_checkpoint = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ASSERT_EQ(std::system(("kill -9 $(cat " + cut.string() + ".pid)").c_str()), 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   EXPECT_FALSE(fs::exists(cut / "results.json")) << "killed too late: the run had finished";
   const std::string resume = "OMP_NUM_THREADS=2 " + kProgram + " -q run --resume " + cut.string() + " >> " + log + " 2>&1";
+  const auto t_resume = std::chrono::steady_clock::now();
   ASSERT_EQ(std::system(resume.c_str()), 0) << read(log);
+  const double wall_resumed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_resume).count();
   auto a = nlohmann::json::parse(read((full_ / "results.json").string()));
   auto b = nlohmann::json::parse(read((cut / "results.json").string()));
+  // The wall times cover the whole run, the part before the checkpoint included (the checkpoint
+  // carries them), not only the resumed process. Half of the time to the checkpoint leaves room for
+  // the process start and the polling interval.
+  EXPECT_GT(b["wall_s"]["total"].get<double>(), wall_resumed + 0.5 * wall_to_checkpoint)
+      << b["wall_s"].dump() << " resumed process " << wall_resumed << " s, checkpoint after " << wall_to_checkpoint << " s";
+  EXPECT_LE(b["wall_s"]["dem"].get<double>() + b["wall_s"]["cfd"].get<double>(), b["wall_s"]["total"].get<double>());
   EXPECT_EQ(a["counts"], b["counts"]);
   EXPECT_EQ(a["activations"], b["activations"]);
   EXPECT_EQ(a["tnr"], b["tnr"]);
@@ -163,6 +173,28 @@ TEST(BlowUpDetection, AirBoundNamesTheCell) {
     EXPECT_NE(text.find(what), std::string::npos) << what << " missing in: " << text;
   EXPECT_TRUE(fs::exists(out / "blowup" / "state.bin"));
   EXPECT_FALSE(fs::exists(out / "results.json"));
+}
+
+}  // namespace
+
+namespace {
+
+// A checkpoint of format 2 (before the wall times were kept in it) is refused by name, not misread.
+TEST(Resume, CheckpointOfAnOlderFormatIsRefusedWithItsVersion) {
+  const fs::path dir = scratch("old_format");
+  fs::create_directories(dir / "checkpoint");
+  fs::copy_file(kSource + "/scenarios/s1.yaml", dir / "scenario.resolved.yaml");
+  {
+    std::ofstream f(dir / "checkpoint" / "state.bin", std::ios::binary);
+    const std::uint64_t magic_v2 = 0x534F525453494D32ull;  // "SORTSIM2"
+    f.write(reinterpret_cast<const char*>(&magic_v2), sizeof magic_v2);
+    f << std::string(64, '\0');
+  }
+  const std::string log = dir.string() + ".log";
+  const std::string cmd = kProgram + " -q run --resume " + dir.string() + " > " + log + " 2>&1";
+  EXPECT_NE(std::system(cmd.c_str()), 0) << read(log);
+  EXPECT_NE(read(log).find("format 2"), std::string::npos) << read(log);
+  EXPECT_FALSE(fs::exists(dir / "results.json"));
 }
 
 }  // namespace
