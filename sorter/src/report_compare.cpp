@@ -41,35 +41,52 @@ RateInterval tpr_of(const Counts& c) { return wilson_interval(c.tp, c.tp + c.fn)
 struct Pairing {
   PairedTable tnr, tpr, all;
   long long unmatched_tnr = 0, unmatched_tpr = 0, unmatched_all = 0;
-  long long ids_only_in_one = 0, class_mismatch = 0;
+  long long only_in_one = 0;  // particles beyond the other run's count of their class
 };
 
+// The same particle in two runs of one seed is the k-th of its class, not the one with the same id.
+// The feeder draws each class from its own random stream (shape, size, orientation), so the k-th
+// brick is the same brick in every run; ids number the insertions over all classes, and where the
+// runs' dynamics drift apart (an algorithm's jets change the air, the air the DEM's neighbour
+// rebuilds, those the feed region's placement) the classes interleave differently and the ids shift.
+// In S2 (seed 1) oracle and gridsort ids parted after 1,737 of 21,198 particles while the k-th
+// particle of each class had the same mass throughout.
 void pair_runs(const RunData& a, const RunData& b, Pairing& out) {
-  auto ia = a.particles.begin(), ib = b.particles.begin();
+  auto by_class = [](const RunData& r) {
+    std::map<std::pair<std::string, bool>, std::vector<const ParticleOutcome*>> m;
+    for (const auto& p : r.particles) m[{p.class_name, p.eject}].push_back(&p);  // in id order
+    return m;
+  };
   auto unmatched = [&](const ParticleOutcome& p) {
+    ++out.only_in_one;
     if (!p.evaluated()) return;
     ++out.unmatched_all;
     ++(p.eject ? out.unmatched_tnr : out.unmatched_tpr);
   };
-  while (ia != a.particles.end() || ib != b.particles.end()) {
-    if (ib == b.particles.end() || (ia != a.particles.end() && ia->id < ib->id)) {
-      ++out.ids_only_in_one;
-      unmatched(*ia++);
-    } else if (ia == a.particles.end() || ib->id < ia->id) {
-      ++out.ids_only_in_one;
-      unmatched(*ib++);
-    } else {
-      if (ia->eject != ib->eject) {
-        ++out.class_mismatch;
-      } else if (ia->evaluated() && ib->evaluated()) {
-        out.all.add(ia->correct(), ib->correct());
-        (ia->eject ? out.tnr : out.tpr).add(ia->correct(), ib->correct());
-      } else if (ia->evaluated() != ib->evaluated()) {
-        unmatched(ia->evaluated() ? *ia : *ib);
+  const auto ca = by_class(a), cb = by_class(b);
+  std::set<std::pair<std::string, bool>> classes;
+  for (const auto& [k, v] : ca) classes.insert(k);
+  for (const auto& [k, v] : cb) classes.insert(k);
+  static const std::vector<const ParticleOutcome*> kNone;
+  for (const auto& k : classes) {
+    const auto ia = ca.find(k), ib = cb.find(k);
+    const auto& va = ia == ca.end() ? kNone : ia->second;
+    const auto& vb = ib == cb.end() ? kNone : ib->second;
+    const size_t n = std::min(va.size(), vb.size());
+    for (size_t i = 0; i < n; ++i) {
+      const ParticleOutcome& pa = *va[i];
+      const ParticleOutcome& pb = *vb[i];
+      if (pa.evaluated() && pb.evaluated()) {
+        out.all.add(pa.correct(), pb.correct());
+        (pa.eject ? out.tnr : out.tpr).add(pa.correct(), pb.correct());
+      } else if (pa.evaluated() != pb.evaluated()) {
+        const ParticleOutcome& p = pa.evaluated() ? pa : pb;
+        ++out.unmatched_all;
+        ++(p.eject ? out.unmatched_tnr : out.unmatched_tpr);
       }
-      ++ia;
-      ++ib;
     }
+    for (size_t i = n; i < va.size(); ++i) unmatched(*va[i]);
+    for (size_t i = n; i < vb.size(); ++i) unmatched(*vb[i]);
   }
 }
 
@@ -158,10 +175,10 @@ Comparison build_comparison(const std::vector<RunRef>& runs) {
           if (a->second.particles.empty() || b->second.particles.empty()) continue;
           pair_runs(a->second, b->second, pg);
         }
-        if (pg.ids_only_in_one || pg.class_mismatch)
-          sc.notes.push_back(algs[i] + " and " + algs[j] + ": " + std::to_string(pg.ids_only_in_one) +
-                             " particle ids in only one run, " + std::to_string(pg.class_mismatch) +
-                             " ids of different class: the particle streams are not identical");
+        if (pg.only_in_one)
+          sc.notes.push_back(algs[i] + " and " + algs[j] + ": " + std::to_string(pg.only_in_one) +
+                             " particles in only one run (more of their class fed in one of them): the "
+                             "particle streams are not identical");
         sc.paired.push_back({algs[i], algs[j], "tnr", compare_paired(pg.tnr), pg.unmatched_tnr});
         sc.paired.push_back({algs[i], algs[j], "tpr", compare_paired(pg.tpr), pg.unmatched_tpr});
         sc.paired.push_back({algs[i], algs[j], "accuracy", compare_paired(pg.all), pg.unmatched_all});

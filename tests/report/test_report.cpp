@@ -166,6 +166,58 @@ TEST(Comparison, PoolsSeedsAndPairsTheSameParticles) {
   fs::remove_all(root);
 }
 
+// Where the runs' dynamics drift apart, the classes interleave differently in the feed and the ids
+// shift; the k-th particle of a class is still the same particle (each class has its own random
+// stream), and the pairing must follow it, not the id.
+TEST(Comparison, PairsTheKthParticleOfEachClassWhereIdsShift) {
+  const std::string root = fresh_temp_dir("report-interleave");
+  const auto a = write_fixture_run(root, "demo", kTracking, 1);
+  write_fixture_run(root, "demo", kLineScan, 1);
+  const auto tables = [&] {
+    const Comparison c = build_comparison(discover_runs(root));
+    std::vector<PairedResult> p = c.scenarios.at(0).paired;
+    return std::make_pair(p, c.scenarios.at(0).notes);
+  };
+  const auto [before, notes_before] = tables();
+  ASSERT_TRUE(notes_before.empty());
+  // Give line-scan's particles of the first few class changes each other's ids: every class keeps
+  // its order, but id by id the classes now differ.
+  const fs::path csv = fs::path(root) / "demo" / kLineScan.name / "seed1" / "particles.csv";
+  std::ifstream in(csv);
+  std::string header, line;
+  std::getline(in, header);
+  std::vector<std::string> rows;
+  while (std::getline(in, line)) rows.push_back(line);
+  in.close();
+  ASSERT_EQ(rows.size(), a.size());
+  const auto id_of = [](const std::string& r) { return r.substr(0, r.find(',')); };
+  int swaps = 0;
+  for (size_t i = 0; i + 1 < a.size() && swaps < 5; ++i) {
+    if (a[i].eject == a[i + 1].eject) continue;
+    const std::string id0 = id_of(rows[i]), id1 = id_of(rows[i + 1]);
+    rows[i] = id1 + rows[i].substr(id0.size());
+    rows[i + 1] = id0 + rows[i + 1].substr(id1.size());
+    ++swaps;
+    ++i;
+  }
+  ASSERT_EQ(swaps, 5);
+  std::ofstream out(csv, std::ios::trunc);
+  out << header << "\n";
+  for (const auto& r : rows) out << r << "\n";
+  out.close();
+  const auto [after, notes_after] = tables();
+  EXPECT_TRUE(notes_after.empty()) << notes_after.front();
+  ASSERT_EQ(after.size(), before.size());
+  for (size_t k = 0; k < after.size(); ++k) {
+    EXPECT_EQ(after[k].stats.table.both_correct, before[k].stats.table.both_correct) << after[k].metric;
+    EXPECT_EQ(after[k].stats.table.only_a_correct, before[k].stats.table.only_a_correct) << after[k].metric;
+    EXPECT_EQ(after[k].stats.table.only_b_correct, before[k].stats.table.only_b_correct) << after[k].metric;
+    EXPECT_EQ(after[k].stats.table.both_wrong, before[k].stats.table.both_wrong) << after[k].metric;
+    EXPECT_EQ(after[k].unmatched, before[k].unmatched) << after[k].metric;
+  }
+  fs::remove_all(root);
+}
+
 TEST(Comparison, NotesStreamsThatAreNotIdentical) {
   const std::string root = fresh_temp_dir("report-mismatch");
   write_fixture_run(root, "demo", kNone, 1);
