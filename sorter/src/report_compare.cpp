@@ -57,8 +57,8 @@ void pair_runs(const RunData& a, const RunData& b, Pairing& out) {
     for (const auto& p : r.particles) m[{p.class_name, p.eject}].push_back(&p);  // in id order
     return m;
   };
+  // A particle evaluated in one run only (lost or unsettled in the other, or not fed there).
   auto unmatched = [&](const ParticleOutcome& p) {
-    ++out.only_in_one;
     if (!p.evaluated()) return;
     ++out.unmatched_all;
     ++(p.eject ? out.unmatched_tnr : out.unmatched_tpr);
@@ -79,12 +79,11 @@ void pair_runs(const RunData& a, const RunData& b, Pairing& out) {
       if (pa.evaluated() && pb.evaluated()) {
         out.all.add(pa.correct(), pb.correct());
         (pa.eject ? out.tnr : out.tpr).add(pa.correct(), pb.correct());
-      } else if (pa.evaluated() != pb.evaluated()) {
-        const ParticleOutcome& p = pa.evaluated() ? pa : pb;
-        ++out.unmatched_all;
-        ++(p.eject ? out.unmatched_tnr : out.unmatched_tpr);
+      } else {
+        unmatched(pa.evaluated() ? pa : pb);
       }
     }
+    out.only_in_one += static_cast<long long>(va.size() + vb.size() - 2 * n);
     for (size_t i = n; i < va.size(); ++i) unmatched(*va[i]);
     for (size_t i = n; i < vb.size(); ++i) unmatched(*vb[i]);
   }
