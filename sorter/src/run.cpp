@@ -294,6 +294,7 @@ class Run {
     j["activations"] = {{"issued", c.issued},   {"executed", c.executed}, {"blocked", c.blocked},
                         {"merged", c.merged},   {"late", c.late},         {"invalid", c.invalid}};
     j["wall_s"] = {{"total", wall_total},
+                   {"before_resume", wall_before_},
                    {"dem", timers_.get("dem")},
                    {"cfd", timers_.get("cfd")},
                    {"coupling", timers_.get("coupling")},

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -87,10 +88,21 @@ TEST_F(EndToEnd, SortsAndAKilledRunResumesExactly) {
                             " 2>&1 & echo $! > " + cut.string() + ".pid";
   ASSERT_EQ(std::system(start.c_str()), 0);
   const fs::path ckpt = cut / "checkpoint" / "state.bin";
+  // Kill after the third checkpoint (0.6 s simulated), not the first: the wall time carried across
+  // the kill is then several times the program's start-up, which the comparison below must absorb.
   const auto t0 = std::chrono::steady_clock::now();
-  while (!fs::exists(ckpt) && std::chrono::steady_clock::now() - t0 < std::chrono::minutes(5))
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  ASSERT_TRUE(fs::exists(ckpt)) << read(log);
+  int checkpoints_seen = 0;
+  fs::file_time_type last_written{};
+  while (checkpoints_seen < 3 && std::chrono::steady_clock::now() - t0 < std::chrono::minutes(5)) {
+    std::error_code ec;
+    const auto written = fs::last_write_time(ckpt, ec);  // renamed into place whole, so never half-written
+    if (!ec && written != last_written) {
+      last_written = written;
+      ++checkpoints_seen;
+    }
+    if (checkpoints_seen < 3) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ASSERT_EQ(checkpoints_seen, 3) << read(log);
   const double wall_to_checkpoint = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ASSERT_EQ(std::system(("kill -9 $(cat " + cut.string() + ".pid)").c_str()), 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
@@ -103,9 +115,18 @@ TEST_F(EndToEnd, SortsAndAKilledRunResumesExactly) {
   auto b = nlohmann::json::parse(read((cut / "results.json").string()));
   // The wall times cover the whole run, the part before the checkpoint included (the checkpoint
   // carries them), not only the resumed process. Half of the time to the checkpoint leaves room for
-  // the process start and the polling interval.
-  EXPECT_GT(b["wall_s"]["total"].get<double>(), wall_resumed + 0.5 * wall_to_checkpoint)
-      << b["wall_s"].dump() << " resumed process " << wall_resumed << " s, checkpoint after " << wall_to_checkpoint << " s";
+  // the two processes' start-up (about 0.7 s each under the CI's load) and the polling interval.
+  const double total = b["wall_s"]["total"], before = b["wall_s"]["before_resume"];
+  const std::string times = b["wall_s"].dump() + " resumed process " + std::to_string(wall_resumed) +
+                            " s, checkpoint after " + std::to_string(wall_to_checkpoint) + " s";
+  std::printf("wall times: %s\n", times.c_str());  // the margins, in the log of a passing run too
+  EXPECT_GT(total, wall_resumed + 0.5 * wall_to_checkpoint) << times;
+  // What was carried is the first process's time, which its outside clock bounds; the rest is the
+  // resumed process's, which its outside clock bounds too.
+  EXPECT_GT(before, 0.0) << times;
+  EXPECT_LE(before, wall_to_checkpoint) << times;
+  EXPECT_LE(total - before, wall_resumed) << times;
+  EXPECT_EQ(a["wall_s"]["before_resume"].get<double>(), 0.0);
   EXPECT_LE(b["wall_s"]["dem"].get<double>() + b["wall_s"]["cfd"].get<double>(), b["wall_s"]["total"].get<double>());
   EXPECT_EQ(a["counts"], b["counts"]);
   EXPECT_EQ(a["activations"], b["activations"]);
