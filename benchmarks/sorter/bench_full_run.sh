@@ -31,7 +31,7 @@ report() {
       peer: null, peer_value: null, ratio: null};
     line("wall_s"; .wall_s.total; "s") + {simulated_s, particles: .particles_inserted},
     line("real_time_factor"; (.wall_s.total / .simulated_s); "s/s"),
-    (.wall_s | to_entries[] | select(.key != "total") | line("wall_" + .key + "_s"; .value; "s")),
+    (.wall_s | to_entries[] | select(.key != "total" and .key != "before_resume") | line("wall_" + .key + "_s"; .value; "s")),
     line("tnr"; .tnr; "1"), line("tpr"; .tpr; "1"), line("lost"; .counts.lost; "particles")' "$1/results.json"
 }
 
