@@ -1,5 +1,6 @@
 // Exact checkpoints: everything a step reads that is not rebuilt from the settings and geometry.
-// The pressure is part of it because the solver is warm-started from it.
+// The pressure and the one before it are part of it because the solve starts from their
+// extrapolation.
 #include "solver_impl.hpp"
 
 #include <stdexcept>
@@ -23,6 +24,8 @@ void FlowSolver::save_state(ArchiveWriter& out) const {
   out.write<std::int64_t>(s.step_count);
   for (int a = 0; a < 3; ++a) out.write(s.u[a]);
   out.write(s.p);
+  out.write(s.p_prev);
+  out.write(s.dt_prev);
   out.write(s.eps);
   out.write(s.eps_next);
   out.write<std::uint8_t>(s.eps_changed ? 1 : 0);
@@ -48,6 +51,8 @@ void FlowSolver::load_state(ArchiveReader& in) {
   s.step_count = in.read<std::int64_t>();
   for (int a = 0; a < 3; ++a) in.read(s.u[a]);
   in.read(s.p);
+  in.read(s.p_prev);
+  in.read(s.dt_prev);
   in.read(s.eps);
   in.read(s.eps_next);
   const bool eps_changed = in.read<std::uint8_t>() != 0;
@@ -70,7 +75,8 @@ void FlowSolver::load_state(ArchiveReader& in) {
   in.read(s.next_output_time);
   s.output_index = in.read<std::int32_t>();
   s.series.load_entries(in);
-  if (s.u[0].size() != static_cast<std::size_t>(s.lay.size) || s.p.size() != static_cast<std::size_t>(s.lay.size))
+  if (s.u[0].size() != static_cast<std::size_t>(s.lay.size) || s.p.size() != static_cast<std::size_t>(s.lay.size) ||
+      s.p_prev.size() != s.p.size())
     throw std::runtime_error("checkpoint: air field sizes differ");
   // Coefficients follow from eps_next exactly as in the uninterrupted run.
   s.update_pressure_coefficients();

@@ -74,6 +74,7 @@ FlowSolver::Impl::Impl(const Settings& s, const std::vector<geometry::Part>& par
     eps_face[a].assign(lay.size, 1.0);
   }
   p.assign(lay.size, 0.0);
+  p_prev.assign(lay.size, 0.0);
   p_open.assign(lay.size, 0.0);
   q_cell.assign(lay.size, 0.0);
   eps.assign(grid.cell_count(), 1.0);

@@ -74,6 +74,9 @@ void FlowSolver::Impl::project(double dt, double u_ref, bool with_sources) {
   const auto& n = lay.n;
   const double rho_dt = rho / dt;
   const double wscale = dt / (rho * u_ref);
+  // A smooth pressure history extrapolates well; the first step after a valve switches does not,
+  // but costs no more than starting from p^n would.
+  const double extrapolate = with_sources && dt_prev > 0.0 ? std::min(dt / dt_prev, 1.0) : 0.0;
 #pragma omp parallel for collapse(2) schedule(static) if (parallel)
   for (int k = 0; k < n[2]; ++k)
     for (int j = 0; j < n[1]; ++j)
@@ -92,7 +95,7 @@ void FlowSolver::Impl::project(double dt, double u_ref, bool with_sources) {
         }
         mg_b[m] = rho_dt * (src - net_flux(*this, ustar, i, j, k));
         mg_w[m] = wscale * cell_h_over_v[m];
-        mg_x[m] = p[c];
+        mg_x[m] = p[c] + extrapolate * (p[c] - p_prev[c]);
       }
   if (settings.outlet_total_pressure) {
     // Dirichlet values at open faces: T (p_c - p_open) moves T p_open to the right-hand side.
@@ -122,6 +125,8 @@ void FlowSolver::Impl::project(double dt, double u_ref, bool with_sources) {
   stats.pressure_iterations = st.iterations;
   stats.pressure_residual = st.residual;
   stats.pressure_initial_residual = st.initial_residual;
+  std::copy(p.begin(), p.end(), p_prev.begin());
+  dt_prev = with_sources ? dt : 0.0;
 #pragma omp parallel for collapse(2) schedule(static) if (parallel)
   for (int k = 0; k < n[2]; ++k)
     for (int j = 0; j < n[1]; ++j)

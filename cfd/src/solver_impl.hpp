@@ -85,6 +85,11 @@ struct FlowSolver::Impl {
   // Staggered fields (padded layout) and scratch of the same shape.
   VelocityField u, ustar, scratch_lo, scratch_hi;
   std::vector<double> p;
+  // The pressure of the step before and that step's length: the solve starts from the linear
+  // extrapolation p^n + (dt / dt_prev) (p^n - p^{n-1}). dt_prev = 0: no history (first step, or
+  // after an initial projection), start from p^n.
+  std::vector<double> p_prev;
+  double dt_prev = 0.0;
   std::array<std::vector<std::uint8_t>, 3> state;  // detail::FaceState per face
   std::vector<std::uint8_t> fluid;                  // per padded cell: 1 fluid, 0 solid or outside
   std::array<std::vector<detail::WallLink>, 3> links;

@@ -28,9 +28,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Bumped when the layout changes, so that an older checkpoint is refused rather than misread.
-constexpr std::uint64_t kCheckpointMagic = 0x534F525453494D33ull;  // "SORTSIM3": with the wall times
-constexpr std::uint64_t kCheckpointMagicWithoutWallTimes = 0x534F525453494D32ull;  // "SORTSIM2"
+// "SORTSIM" and the format's digit, bumped when the layout changes, so that an older checkpoint is
+// refused by its format rather than misread.
+constexpr std::uint64_t kCheckpointMagicStem = 0x534F525453494D00ull;  // "SORTSIM\0"
+constexpr int kCheckpointFormat = 4;  // 3: before the air's pressure history; 2: before the wall times
+constexpr std::uint64_t kCheckpointMagic = kCheckpointMagicStem + '0' + kCheckpointFormat;
 
 std::string default_out_dir(const std::string& name) {
   const std::time_t now = std::time(nullptr);
@@ -111,9 +113,11 @@ class Run {
     const std::string bytes = io::read_file(path);
     ArchiveReader in(std::vector<char>(bytes.begin(), bytes.end()));
     const auto magic = in.read<std::uint64_t>();
-    if (magic == kCheckpointMagicWithoutWallTimes)
-      throw std::runtime_error("'" + path + "' is a checkpoint of an older sortsim (format 2, before the wall "
-                               "times were kept in it): resume it with the version that wrote it");
+    const int format = static_cast<int>(magic & 0xFF) - '0';
+    if ((magic & ~std::uint64_t{0xFF}) == kCheckpointMagicStem && format >= 0 && format < kCheckpointFormat)
+      throw std::runtime_error("'" + path + "' is a checkpoint of an older sortsim (format " + std::to_string(format) +
+                               "; this one reads format " + std::to_string(kCheckpointFormat) +
+                               "): resume it with the version that wrote it");
     if (magic != kCheckpointMagic)
       throw std::runtime_error("'" + path + "' is not a checkpoint of this sortsim version (or not a checkpoint at all)");
     sim_.load_state(in);

@@ -216,8 +216,10 @@ TEST(CfdSolver, MomentumSourceIsConservedAndPressureGradientFollowsIt) {
   for (auto& f : air.momentum_source()) f = Vec3(0, 0, -12.0);  // N/m^3
   for (int k = 0; k < 3; ++k) air.step(1e-3);
   const Vec3 g = air.pressure_gradient_at(Vec3(0.05, 0.05, 0.05));
-  EXPECT_NEAR(g.z(), -12.0, 1e-9);
-  EXPECT_NEAR(g.x(), 0.0, 1e-9);
+  // To the solver's tolerance, not to round-off: the second solve starts from the extrapolation of
+  // the first two pressures (0 and the balancing one), twice the answer. Measured 1.6e-7 N/m^3.
+  EXPECT_NEAR(g.z(), -12.0, 1e-6);
+  EXPECT_NEAR(g.x(), 0.0, 1e-6);
   EXPECT_LT(air.last_step().max_velocity, 1e-9);
 }
 

@@ -202,20 +202,23 @@ namespace {
 
 // A checkpoint of format 2 (before the wall times were kept in it) is refused by name, not misread.
 TEST(Resume, CheckpointOfAnOlderFormatIsRefusedWithItsVersion) {
-  const fs::path dir = scratch("old_format");
-  fs::create_directories(dir / "checkpoint");
-  fs::copy_file(kSource + "/scenarios/s1.yaml", dir / "scenario.resolved.yaml");
-  {
-    std::ofstream f(dir / "checkpoint" / "state.bin", std::ios::binary);
-    const std::uint64_t magic_v2 = 0x534F525453494D32ull;  // "SORTSIM2"
-    f.write(reinterpret_cast<const char*>(&magic_v2), sizeof magic_v2);
-    f << std::string(64, '\0');
+  // 2: before the wall times were kept; 3: before the air's pressure history.
+  for (const int format : {2, 3}) {
+    const fs::path dir = scratch("old_format_" + std::to_string(format));
+    fs::create_directories(dir / "checkpoint");
+    fs::copy_file(kSource + "/scenarios/s1.yaml", dir / "scenario.resolved.yaml");
+    {
+      std::ofstream f(dir / "checkpoint" / "state.bin", std::ios::binary);
+      const std::uint64_t magic = 0x534F525453494D30ull + format;  // "SORTSIM2", "SORTSIM3"
+      f.write(reinterpret_cast<const char*>(&magic), sizeof magic);
+      f << std::string(64, '\0');
+    }
+    const std::string log = dir.string() + ".log";
+    const std::string cmd = kProgram + " -q run --resume " + dir.string() + " > " + log + " 2>&1";
+    EXPECT_NE(std::system(cmd.c_str()), 0) << read(log);
+    EXPECT_NE(read(log).find("format " + std::to_string(format)), std::string::npos) << read(log);
+    EXPECT_FALSE(fs::exists(dir / "results.json"));
   }
-  const std::string log = dir.string() + ".log";
-  const std::string cmd = kProgram + " -q run --resume " + dir.string() + " > " + log + " 2>&1";
-  EXPECT_NE(std::system(cmd.c_str()), 0) << read(log);
-  EXPECT_NE(read(log).find("format 2"), std::string::npos) << read(log);
-  EXPECT_FALSE(fs::exists(dir / "results.json"));
 }
 
 }  // namespace
