@@ -67,6 +67,11 @@ air:                      # the air around the nozzle array and the flight to th
   convection: semi_lagrangian   # unconditionally stable: the air step follows the coupling interval
   time_step:
     cfl: 4.0              # semi-Lagrangian: stable at any Courant number; 4 halves the cost of 2
+  pressure:
+    tolerance: 1.0e-6     # largest |div u| h / U_ref after the projection. On S1 (seed 1, 4 s of feed,
+                          # predictive tracking) every one of 1,691 particles met the same fate and
+                          # decision as with the default 5e-9, at 3.98 instead of 6.57 iterations
+                          # per step (1.13x on the air); rows in the README before 2026-12-21 used 5e-9
   open_boundary_inflow: total_pressure  # air drawn in through an open face starts from rest
                           # (p = -rho u^2 / 2 there). With the static pressure held at 0 instead,
                           # a through-flow between open faces costs nothing and grew to a 3-6 m/s
