@@ -60,9 +60,12 @@ struct Flight {
 
 // One brick particle of equivalent diameter d from the belt past nozzle `centre` (firing or not):
 // shape template `shape_k` of the class, laid on the belt in orientation `q`, `y_offset` across from
-// the nozzle centre; the valve window is placed `timing_error` s late (negative: early).
+// the nozzle centre; the valve window is placed `timing_error` s late (negative: early). `courant` > 0
+// sets the air's CFL target and coupling.jet_courant both to it (as a scenario does); 0 keeps the
+// defaults (0.5 and 2).
 Flight fly(double d, bool fire, double cell, double y_offset = 0.0, int shape_k = 0,
-           const Eigen::Quaterniond& q = Eigen::Quaterniond::Identity(), double timing_error = 0.0) {
+           const Eigen::Quaterniond& q = Eigen::Quaterniond::Identity(), double timing_error = 0.0,
+           double courant = 0.0) {
   auto scenario = config::Scenario::from_string(kNozzleLine, "machine jets validation");
   auto root = scenario.root();
   const Machine machine(read_machine(root));
@@ -99,6 +102,7 @@ Flight fly(double d, bool fire, double cell, double y_offset = 0.0, int shape_k 
   as.convection = "semi_lagrangian";
   as.outlet_total_pressure = true;  // as in scenarios/s1.yaml: entrained air starts from rest
   as.pressure.tolerance = 1e-6;
+  if (courant > 0.0) as.time.cfl = courant;
   cfd::FlowSolver air(as, machine.parts());
   std::vector<coupling::NozzleGeometry> nozzles;
   const int first = centre - 4;
@@ -133,6 +137,7 @@ Flight fly(double d, bool fire, double cell, double y_offset = 0.0, int shape_k 
   };
   coupling::Settings cs;
   cs.enabled = true;
+  if (courant > 0.0) cs.jet_courant = courant;
   coupling::CoupledSimulation sim(cs, world, &air, nozzles, jet, controller);
   out.jet_velocity = sim.effective_jet().velocity;
   out.tip_z = machine.spec().splitter.tip_z;
@@ -246,6 +251,27 @@ std::vector<validation::Result> grid_check() {
   return out;
 }
 
+// The same deflection with the air stepped at Courant 4 (scenarios/s1.yaml) and 8 instead of the
+// defaults (air 0.5, jets 2): the semi-Lagrangian scheme is stable there, the question is accuracy.
+std::vector<validation::Result> time_step_check() {
+  const double d = 0.006;
+  const Flight none = fly(d, false, 0.004);
+  const double lift_reference = fly(d, true, 0.004).z_at_probe - none.z_at_probe;
+  std::vector<validation::Result> out;
+  for (const double courant : {4.0, 8.0}) {
+    const Flight f = fly(d, true, 0.004, 0.0, 0, Eigen::Quaterniond::Identity(), 0.0, courant);
+    const double lift = f.z_at_probe - none.z_at_probe;
+    out.push_back(validation::compare(
+        "machine_jet_lift_courant_" + num(courant) + "_vs_default", lift, lift_reference, 0.3,
+        "the same shot with the air and the jets stepped at Courant " + num(courant) +
+            " (the default steps: air 0.5, jets 2)",
+        "m", 0.0,
+        "rise over the unblown flight at x = " + num(kProbeX * 1e3) + " mm: Courant " + num(courant) + " " +
+            num(lift * 1e3) + " mm, default steps " + num(lift_reference * 1e3) + " mm; " + describe(f, d)));
+  }
+  return out;
+}
+
 // What the machine can do for an isolated brick when the valve timing is right: shots over sizes,
 // cross-belt offsets from the nozzle centre (0 to half the pitch), shape templates and random
 // orientations; and for 6 mm, the valve window placed early or late. One result per size (fraction
@@ -312,6 +338,7 @@ std::vector<validation::Case> machine_jet_cases() {
       {"machine_closed_nozzle_accept", true, [] { return kept(); }},
       {"machine_blocking_rule", true, [] { return blocking(); }},
       {"machine_jet_grid_check", false, [] { return grid_check(); }},
+      {"machine_jet_time_step_check", true, [] { return time_step_check(); }},
       {"machine_jet_ejection_map", false, [] { return ejection_map(); }},
   };
 }
