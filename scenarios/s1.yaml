@@ -87,7 +87,9 @@ air:                      # the air around the nozzle array and the flight to th
 
 coupling:
   drag_model: gidaspow    # dilute stream: Wen-Yu / Schiller-Naumann (void fraction > 0.8)
-  jet_courant: 4.0        # air steps while a jet blows: the jet crosses 4 cells per step (see cfl)
+  jet_courant: 4.0        # air steps while a jet blows: the jet crosses 4 cells per step (see cfl).
+                          # 8 (with air.time_step.cfl 8) runs the demo's air 1.57x faster but blew
+                          # 42 sand-lime bricks instead of 30 (TPR 0.927 vs 0.948, seed 7): kept at 4
 
 camera:
   resolution_px: [408, 293]  # 0.44 mm/px over 180 x 129 mm (paper: 408 px across)

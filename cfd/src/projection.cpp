@@ -74,8 +74,8 @@ void FlowSolver::Impl::project(double dt, double u_ref, bool with_sources) {
   const auto& n = lay.n;
   const double rho_dt = rho / dt;
   const double wscale = dt / (rho * u_ref);
-  // A smooth pressure history extrapolates well; the first step after a valve switches does not,
-  // but costs no more than starting from p^n would.
+  // A smooth pressure history extrapolates well; the step after a valve switches does not (it
+  // overshoots), but on S1 the average solve is 8-14 % shorter than from p^n (README).
   const double extrapolate = with_sources && dt_prev > 0.0 ? std::min(dt / dt_prev, 1.0) : 0.0;
 #pragma omp parallel for collapse(2) schedule(static) if (parallel)
   for (int k = 0; k < n[2]; ++k)
