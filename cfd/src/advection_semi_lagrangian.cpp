@@ -55,6 +55,10 @@ class SemiLagrangian final : public AdvectionScheme {
   // corners goes to the scratch arrays for the limiter.
   template <int A>
   static void backward(FlowSolver::Impl& s, double dt, VelocityField& out, bool corner_range) {
+    if (detail::UniformBox::applies(s.ax.data())) {
+      backward_uniform<A>(s, dt, out, corner_range);
+      return;
+    }
     const auto& lay = s.lay;
     const double* phi = s.u[A].data();
     double* o = out[A].data();
@@ -80,6 +84,50 @@ class SemiLagrangian final : public AdvectionScheme {
             x[d] = (d == A ? s.ax[d].node(ijk[d]) : s.ax[d].centre(ijk[d])) - dt * v[d];
           o[f] = corner_range ? detail::trilinear(phi, lay, s.ax.data(), A, x, lo + f, hi + f)
                               : detail::trilinear(phi, lay, s.ax.data(), A, x);
+        }
+      }
+  }
+
+  // The same as backward() on a box of uniform, non-periodic axes (the sorter's air), with the axis
+  // facts in locals: the stores to `out` could alias the AxisGeom doubles, so the general loop
+  // reloads them for every face. Bit for bit the same arithmetic.
+  template <int A>
+  static void backward_uniform(FlowSolver::Impl& s, double dt, VelocityField& out, bool corner_range) {
+    constexpr int B = (A + 1) % 3, C = (A + 2) % 3;
+    const auto& lay = s.lay;
+    const detail::UniformBox box(s.ax.data(), lay, A);
+    const double* phi = s.u[A].data();
+    const double* ub = s.u[B].data();
+    const double* uc = s.u[C].data();
+    double* o = out[A].data();
+    double* lo = s.scratch_lo[A].data();
+    double* hi = s.scratch_hi[A].data();
+    const std::uint8_t* st = s.state[A].data();
+    const double* alpha = s.ax[A].alpha_.data() + G;
+    // Face positions: nodes along A, centres across.
+    const double* pos[3];
+    for (int d = 0; d < 3; ++d) pos[d] = (d == A ? s.ax[d].node_.data() : s.ax[d].centre_.data()) + G;
+    const long sa = lay.s[A], sb = lay.s[B], sc = lay.s[C];
+    const int nx = lay.faces(A, 0), ny = lay.faces(A, 1), nz = lay.faces(A, 2);
+#pragma omp parallel for collapse(2) schedule(static) if (s.parallel)
+    for (int k = 0; k < nz; ++k)
+      for (int j = 0; j < ny; ++j) {
+        const long base = lay.idx(0, j, k);
+        for (int i = 0; i < nx; ++i) {
+          const long f = base + i;
+          if (st[f] != kActive) {
+            o[f] = phi[f];
+            continue;
+          }
+          const int ijk[3] = {i, j, k};
+          const double al = alpha[ijk[A]], bl = 1.0 - al;
+          double v[3];
+          v[A] = phi[f];
+          v[B] = 0.5 * (bl * (ub[f - sa] + ub[f - sa + sb]) + al * (ub[f] + ub[f + sb]));
+          v[C] = 0.5 * (bl * (uc[f - sa] + uc[f - sa + sc]) + al * (uc[f] + uc[f + sc]));
+          double x[3];
+          for (int d = 0; d < 3; ++d) x[d] = pos[d][ijk[d]] - dt * v[d];
+          o[f] = corner_range ? box.trilinear(phi, x, lo + f, hi + f) : box.trilinear(phi, x);
         }
       }
   }

@@ -76,4 +76,54 @@ __attribute__((always_inline)) inline double trilinear(const double* f, const La
   return y0 + t[2] * (y1 - y0);
 }
 
+// trilinear() for one component on a box whose three axes are uniform and not periodic, with every
+// axis fact copied into the object: the same operations in the same order as fold() + position() +
+// trilinear(), so the same bits.
+struct UniformBox {
+  static bool applies(const AxisGeom* ax) {
+    for (int d = 0; d < 3; ++d)
+      if (!ax[d].uniform || ax[d].periodic) return false;
+    return true;
+  }
+  UniformBox(const AxisGeom* ax, const Layout& lay, int a) {
+    for (int d = 0; d < 3; ++d) {
+      lo[d] = ax[d].node(0);
+      hi[d] = ax[d].node(ax[d].n);
+      origin[d] = d == a ? ax[d].node(0) : ax[d].centre(0);
+      inv_h[d] = ax[d].inv_h;
+      i_min[d] = d == a ? 0 : -1;
+      i_max[d] = ax[d].n - 1;
+      s[d] = lay.s[d];
+    }
+    offset = lay.idx(0, 0, 0);
+  }
+  __attribute__((always_inline)) double trilinear(const double* f, const double x[3], double* cmin = nullptr,
+                                                  double* cmax = nullptr) const {
+    int i[3];
+    double t[3];
+    for (int d = 0; d < 3; ++d) {
+      const double sd = (std::clamp(x[d], lo[d], hi[d]) - origin[d]) * inv_h[d];
+      i[d] = std::clamp(static_cast<int>(sd + 2.0) - 2, i_min[d], i_max[d]);
+      t[d] = sd - i[d];
+    }
+    const long base = offset + i[0] * s[0] + i[1] * s[1] + i[2] * s[2];
+    const long s0 = s[0], s1 = s[1], s2 = s[2];
+    const double c000 = f[base], c100 = f[base + s0], c010 = f[base + s1], c110 = f[base + s0 + s1];
+    const double c001 = f[base + s2], c101 = f[base + s0 + s2], c011 = f[base + s1 + s2],
+                 c111 = f[base + s0 + s1 + s2];
+    if (cmin) {
+      *cmin = std::min({c000, c100, c010, c110, c001, c101, c011, c111});
+      *cmax = std::max({c000, c100, c010, c110, c001, c101, c011, c111});
+    }
+    const double x00 = c000 + t[0] * (c100 - c000), x10 = c010 + t[0] * (c110 - c010);
+    const double x01 = c001 + t[0] * (c101 - c001), x11 = c011 + t[0] * (c111 - c011);
+    const double y0 = x00 + t[1] * (x10 - x00), y1 = x01 + t[1] * (x11 - x01);
+    return y0 + t[2] * (y1 - y0);
+  }
+  double lo[3], hi[3], origin[3], inv_h[3];
+  int i_min[3], i_max[3];
+  long s[3];
+  long offset;
+};
+
 }  // namespace sortsim::cfd::detail

@@ -12,6 +12,23 @@ using detail::kActive;
 using detail::kFixed;
 using detail::kOpen;
 
+namespace {
+static_assert(kActive == 1 && (kFixed & 1) == 0 && (kOpen & 1) == 0, "the diffusion mask is the low bit");
+
+// One row of faces: out += dnu lap u. Without a branch it vectorises: held and open faces add 0 (the
+// mask is the low bit of the face state; their neighbours are the padded fields' finite values).
+void diffusion_row(const double* __restrict u, double* __restrict o, const std::uint8_t* __restrict st,
+                   const double* __restrict cpx, const double* __restrict cmx, double cpy, double cmy,
+                   double cpz, double cmz, long s0, long s1, long s2, int nx, double dnu) {
+  for (int i = 0; i < nx; ++i) {
+    const double c = u[i];
+    const double lap = cpx[i] * (u[i + s0] - c) + cmx[i] * (u[i - s0] - c) + cpy * (u[i + s1] - c) +
+                       cmy * (u[i - s1] - c) + cpz * (u[i + s2] - c) + cmz * (u[i - s2] - c);
+    o[i] += dnu * lap * static_cast<double>(st[i] & 1u);
+  }
+}
+}  // namespace
+
 // out += dt (nu lap u + S / (rho eps)) at the active faces, with the wall links replacing the plain
 // stencil where a neighbour lies across a wall.
 void FlowSolver::Impl::add_diffusion_and_sources(double dt, VelocityField& out, bool explicit_diffusion) const {
@@ -37,15 +54,8 @@ void FlowSolver::Impl::add_diffusion_and_sources(double dt, VelocityField& out, 
       for (int k = 0; k < nz; ++k)
         for (int j = 0; j < ny; ++j) {
           const long base = lay.idx(0, j, k);
-          for (int i = 0; i < nx; ++i) {
-            const long f = base + i;
-            if (st[f] != kActive) continue;
-            const double c = ua[f];
-            const double lap = cpx[i] * (ua[f + s0] - c) + cmx[i] * (ua[f - s0] - c) +
-                               cpy[j] * (ua[f + s1] - c) + cmy[j] * (ua[f - s1] - c) +
-                               cpz[k] * (ua[f + s2] - c) + cmz[k] * (ua[f - s2] - c);
-            o[f] += dnu * lap;
-          }
+          diffusion_row(ua + base, o + base, st + base, cpx, cmx, cpy[j], cmy[j], cpz[k], cmz[k], s0, s1, s2,
+                        nx, dnu);
         }
       // Wall links: few, and a face may have several, so they run serially in a fixed order.
       for (const auto& l : links[a])
@@ -69,8 +79,10 @@ void FlowSolver::Impl::add_diffusion_and_sources(double dt, VelocityField& out, 
           // Most faces are far from every particle: nothing to add (and no cell volumes to form).
           if (source[ch][a] == 0.0 && source[cl][a] == 0.0) continue;
           const long ph = lay.idx(hi[0], hi[1], hi[2]), pl = lay.idx(lo[0], lo[1], lo[2]);
-          const double force = share_lo[a][ph] * source[ch][a] * grid.cell_volume(ch) +
-                               share_hi[a][pl] * source[cl][a] * grid.cell_volume(cl);
+          // grid.cell_volume() would recover (i, j, k) by integer division, twice per face.
+          const double vol_h = grid.width(0, hi[0]) * grid.width(1, hi[1]) * grid.width(2, hi[2]);
+          const double vol_l = grid.width(0, lo[0]) * grid.width(1, lo[1]) * grid.width(2, lo[2]);
+          const double force = share_lo[a][ph] * source[ch][a] * vol_h + share_hi[a][pl] * source[cl][a] * vol_l;
           o[f] += dt * force / (rho * eps_face[a][f] * face_volume[a][f]);
         }
       }

@@ -14,6 +14,8 @@ using detail::kFixed;
 
 void FlowSolver::Impl::update_pressure_coefficients() {
   const auto& n = lay.n;
+  // Every step the particles move: one pass over each row of faces with the row's cell indices,
+  // widths and boundary tests hoisted (this runs once per air step over every face).
   for (int a = 0; a < 3; ++a) {
     auto& ef = eps_face[a];
     ef.assign(lay.size, 1.0);
@@ -21,30 +23,47 @@ void FlowSolver::Impl::update_pressure_coefficients() {
     auto& T = mg.transmissibility()[a];
     std::fill(T.begin(), T.end(), 0.0);
     const int lim = periodic[a] ? n[a] - 1 : n[a];
+    const double* ig = inv_grad_dist[a].data() + G;
+    const std::uint8_t* sta = state[a].data();
+    const bool inlet_lo = !periodic[a] && settings.boundaries[2 * a].type == BoundaryType::Inlet;
+    const bool inlet_hi = !periodic[a] && settings.boundaries[2 * a + 1].type == BoundaryType::Inlet;
+    const long cs[3] = {1, n[0], static_cast<long>(n[0]) * n[1]};  // Grid::cell_index strides
+    const int nx = lay.faces(a, 0);
     for (int k = 0; k < lay.faces(a, 2); ++k)
-      for (int j = 0; j < lay.faces(a, 1); ++j)
-        for (int i = 0; i < lay.faces(a, 0); ++i) {
-          int ijk[3] = {i, j, k};
-          if (ijk[a] > lim) continue;
-          int lo[3] = {i, j, k};
+      for (int j = 0; j < lay.faces(a, 1); ++j) {
+        const int row[3] = {0, j, k};
+        if (a != 0 && row[a] > lim) continue;
+        // Cells below and above the face along a, at i = 0 of the row (a = 0: per face below).
+        int lo[3] = {0, j, k}, hi[3] = {0, j, k};
+        if (a != 0) {
           lo[a] -= 1;
           if (lo[a] < 0) lo[a] = periodic[a] ? n[a] - 1 : 0;
-          int hi[3] = {i, j, k};
           if (hi[a] >= n[a]) hi[a] = n[a] - 1;
-          double e = 0.5 * (eps_next[grid.cell_index(lo[0], lo[1], lo[2])] +
-                            eps_next[grid.cell_index(hi[0], hi[1], hi[2])]);
+        }
+        const long lo_row = lo[1] * cs[1] + lo[2] * cs[2], hi_row = hi[1] * cs[1] + hi[2] * cs[2];
+        const bool row_inlet = a != 0 && ((row[a] == 0 && inlet_lo) || (row[a] == n[a] && inlet_hi));
+        const long f_row = lay.idx(0, j, k);
+        const long m_row = mg.index(0, j, k);
+        for (int i = 0; i < nx; ++i) {
+          if (a == 0 && i > lim) continue;
+          long cl = lo_row + i, ch = hi_row + i;
+          if (a == 0) {
+            cl = lo_row + (i - 1 < 0 ? (periodic[0] ? n[0] - 1 : 0) : i - 1);
+            ch = hi_row + std::min(i, n[0] - 1);
+          }
+          double e = 0.5 * (eps_next[cl] + eps_next[ch]);
           // An inlet face takes its air from outside, where there are no particles: its volume flux
           // is the inflow velocity times the area whatever lies on the inner side (a fluidised bed
           // resting on its distributor would otherwise get only eps times the superficial velocity).
-          if (!periodic[a] && (ijk[a] == 0 || ijk[a] == n[a]) &&
-              settings.boundaries[2 * a + (ijk[a] == n[a] ? 1 : 0)].type == BoundaryType::Inlet)
-            e = 1.0;
-          const long f = lay.idx(i, j, k);
+          if (a == 0 ? ((i == 0 && inlet_lo) || (i == n[0] && inlet_hi)) : row_inlet) e = 1.0;
+          const long f = f_row + i;
           ef[f] = e;
-          if (state[a][f] == kFixed) continue;
+          if (sta[f] == kFixed) continue;
+          const int ijk[3] = {i, j, k};
           const double area = ax[e1].width(ijk[e1]) * ax[e2].width(ijk[e2]);
-          T[mg.index(i, j, k)] = e * area * inv_grad_dist[a][ijk[a] + G];
+          T[m_row + i] = e * area * ig[ijk[a]];
         }
+      }
   }
   has_dirichlet = has_open_faces;
   mg.update_coefficients(has_dirichlet);

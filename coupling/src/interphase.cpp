@@ -133,7 +133,11 @@ void CoupledSimulation::Impl::evaluate_forces() {
   Vec3 source_sum = Vec3::Zero();
   const auto& g = air->grid();
   // What the air solver applies: sum over cells of S V (cfd/flow_solver.hpp).
-  for (int c = 0; c < g.cell_count(); ++c) source_sum += source[c] * g.cell_volume(c);
+  // In cell order, with the volume formed as Grid::cell_volume() does, without its divisions.
+  for (int k = 0, c = 0; k < g.cells(2); ++k)
+    for (int j = 0; j < g.cells(1); ++j)
+      for (int i = 0; i < g.cells(0); ++i, ++c)
+        source_sum += source[c] * (g.width(0, i) * g.width(1, j) * g.width(2, k));
   stats.source = source_sum;
   stats.momentum_error = abs_sum > 0.0 ? (drag_sum + source_sum).norm() / abs_sum : 0.0;
   stats.max_momentum_error = std::max(stats.max_momentum_error, stats.momentum_error);
