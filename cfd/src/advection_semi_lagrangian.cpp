@@ -19,18 +19,39 @@ using detail::kActive;
 
 namespace {
 
-// Velocity at the position of face f of component A: its own value, the others averaged from the
-// four faces around it (alpha along A on stretched grids, halves across).
+// Faces of component A: position (nodes along A, centres across) and velocity at the face, its own
+// value and the others averaged from the four faces around it (alpha along A on stretched grids,
+// halves across). The pointers are taken once per sweep.
 template <int A>
-inline void face_velocity(const FlowSolver::Impl& s, long f, int ia, double v[3]) {
-  constexpr int B = (A + 1) % 3, C = (A + 2) % 3;
-  const long sa = s.lay.s[A], sb = s.lay.s[B], sc = s.lay.s[C];
-  const double al = s.ax[A].alpha(ia), bl = 1.0 - al;
-  const double* ub = s.u[B].data();
-  const double* uc = s.u[C].data();
-  v[A] = s.u[A][f];
-  v[B] = 0.5 * (bl * (ub[f - sa] + ub[f - sa + sb]) + al * (ub[f] + ub[f + sb]));
-  v[C] = 0.5 * (bl * (uc[f - sa] + uc[f - sa + sc]) + al * (uc[f] + uc[f + sc]));
+struct FaceGeometry {
+  static constexpr int B = (A + 1) % 3, C = (A + 2) % 3;
+  const double *ua, *ub, *uc, *alpha, *pos[3];
+  long sa, sb, sc;
+  explicit FaceGeometry(const FlowSolver::Impl& s)
+      : ua(s.u[A].data()), ub(s.u[B].data()), uc(s.u[C].data()), alpha(s.ax[A].alpha_.data() + G),
+        sa(s.lay.s[A]), sb(s.lay.s[B]), sc(s.lay.s[C]) {
+    for (int d = 0; d < 3; ++d) pos[d] = (d == A ? s.ax[d].node_.data() : s.ax[d].centre_.data()) + G;
+  }
+  // x = position of face f + h u(face): h = -dt for the departure point, +dt for the way back.
+  __attribute__((always_inline)) void point(long f, const int ijk[3], double h, double x[3]) const {
+    const double al = alpha[ijk[A]], bl = 1.0 - al;
+    double v[3];
+    v[A] = ua[f];
+    v[B] = 0.5 * (bl * (ub[f - sa] + ub[f - sa + sb]) + al * (ub[f] + ub[f + sb]));
+    v[C] = 0.5 * (bl * (uc[f - sa] + uc[f - sa + sc]) + al * (uc[f] + uc[f + sc]));
+    for (int d = 0; d < 3; ++d) x[d] = pos[d][ijk[d]] + h * v[d];
+  }
+};
+
+// The interpolation for a sweep: on a box of uniform, non-periodic axes (the sorter's air) a local
+// UniformBox, since stores to the output could alias the AxisGeom doubles and the general code
+// reloads them for every face. Both give the same bits.
+template <class Sweep>
+void with_interpolation(const FlowSolver::Impl& s, int a, const Sweep& sweep) {
+  if (detail::UniformBox::applies(s.ax.data()))
+    sweep(detail::UniformBox(s.ax.data(), s.lay, a));
+  else
+    sweep(detail::GeneralAxes{s.lay, s.ax.data(), a});
 }
 
 class SemiLagrangian final : public AdvectionScheme {
@@ -55,87 +76,44 @@ class SemiLagrangian final : public AdvectionScheme {
   // corners goes to the scratch arrays for the limiter.
   template <int A>
   static void backward(FlowSolver::Impl& s, double dt, VelocityField& out, bool corner_range) {
-    if (detail::UniformBox::applies(s.ax.data())) {
-      backward_uniform<A>(s, dt, out, corner_range);
-      return;
-    }
-    const auto& lay = s.lay;
-    const double* phi = s.u[A].data();
-    double* o = out[A].data();
-    double* lo = s.scratch_lo[A].data();
-    double* hi = s.scratch_hi[A].data();
-    const std::uint8_t* st = s.state[A].data();
-    const int nx = lay.faces(A, 0), ny = lay.faces(A, 1), nz = lay.faces(A, 2);
+    with_interpolation(s, A, [&](const auto& interp) {
+      const auto& lay = s.lay;
+      const FaceGeometry<A> face(s);
+      const double* phi = s.u[A].data();
+      double* o = out[A].data();
+      double* lo = s.scratch_lo[A].data();
+      double* hi = s.scratch_hi[A].data();
+      const std::uint8_t* st = s.state[A].data();
+      const int nx = lay.faces(A, 0), ny = lay.faces(A, 1), nz = lay.faces(A, 2);
 #pragma omp parallel for collapse(2) schedule(static) if (s.parallel)
-    for (int k = 0; k < nz; ++k)
-      for (int j = 0; j < ny; ++j) {
-        const long base = lay.idx(0, j, k);
-        for (int i = 0; i < nx; ++i) {
-          const long f = base + i;
-          if (st[f] != kActive) {
-            o[f] = phi[f];
-            continue;
+      for (int k = 0; k < nz; ++k)
+        for (int j = 0; j < ny; ++j) {
+          const long base = lay.idx(0, j, k);
+          for (int i = 0; i < nx; ++i) {
+            const long f = base + i;
+            if (st[f] != kActive) {
+              o[f] = phi[f];
+              continue;
+            }
+            const int ijk[3] = {i, j, k};
+            double x[3];
+            face.point(f, ijk, -dt, x);
+            o[f] = corner_range ? interp.trilinear(phi, x, lo + f, hi + f) : interp.trilinear(phi, x);
           }
-          const int ijk[3] = {i, j, k};
-          double v[3];
-          face_velocity<A>(s, f, ijk[A], v);
-          double x[3];
-          for (int d = 0; d < 3; ++d)
-            x[d] = (d == A ? s.ax[d].node(ijk[d]) : s.ax[d].centre(ijk[d])) - dt * v[d];
-          o[f] = corner_range ? detail::trilinear(phi, lay, s.ax.data(), A, x, lo + f, hi + f)
-                              : detail::trilinear(phi, lay, s.ax.data(), A, x);
         }
-      }
-  }
-
-  // The same as backward() on a box of uniform, non-periodic axes (the sorter's air), with the axis
-  // facts in locals: the stores to `out` could alias the AxisGeom doubles, so the general loop
-  // reloads them for every face. Bit for bit the same arithmetic.
-  template <int A>
-  static void backward_uniform(FlowSolver::Impl& s, double dt, VelocityField& out, bool corner_range) {
-    constexpr int B = (A + 1) % 3, C = (A + 2) % 3;
-    const auto& lay = s.lay;
-    const detail::UniformBox box(s.ax.data(), lay, A);
-    const double* phi = s.u[A].data();
-    const double* ub = s.u[B].data();
-    const double* uc = s.u[C].data();
-    double* o = out[A].data();
-    double* lo = s.scratch_lo[A].data();
-    double* hi = s.scratch_hi[A].data();
-    const std::uint8_t* st = s.state[A].data();
-    const double* alpha = s.ax[A].alpha_.data() + G;
-    // Face positions: nodes along A, centres across.
-    const double* pos[3];
-    for (int d = 0; d < 3; ++d) pos[d] = (d == A ? s.ax[d].node_.data() : s.ax[d].centre_.data()) + G;
-    const long sa = lay.s[A], sb = lay.s[B], sc = lay.s[C];
-    const int nx = lay.faces(A, 0), ny = lay.faces(A, 1), nz = lay.faces(A, 2);
-#pragma omp parallel for collapse(2) schedule(static) if (s.parallel)
-    for (int k = 0; k < nz; ++k)
-      for (int j = 0; j < ny; ++j) {
-        const long base = lay.idx(0, j, k);
-        for (int i = 0; i < nx; ++i) {
-          const long f = base + i;
-          if (st[f] != kActive) {
-            o[f] = phi[f];
-            continue;
-          }
-          const int ijk[3] = {i, j, k};
-          const double al = alpha[ijk[A]], bl = 1.0 - al;
-          double v[3];
-          v[A] = phi[f];
-          v[B] = 0.5 * (bl * (ub[f - sa] + ub[f - sa + sb]) + al * (ub[f] + ub[f + sb]));
-          v[C] = 0.5 * (bl * (uc[f - sa] + uc[f - sa + sc]) + al * (uc[f] + uc[f + sc]));
-          double x[3];
-          for (int d = 0; d < 3; ++d) x[d] = pos[d][ijk[d]] - dt * v[d];
-          o[f] = corner_range ? box.trilinear(phi, x, lo + f, hi + f) : box.trilinear(phi, x);
-        }
-      }
+    });
   }
 
   // MacCormack: out = phi_hat + (phi^n - phi_hat advected forward) / 2, limited to the corner range.
   template <int A>
   static void correct(FlowSolver::Impl& s, double dt, VelocityField& out) {
+    with_interpolation(s, A, [&](const auto& interp) { correct_with<A>(s, dt, out, interp); });
+  }
+
+  template <int A, class Interpolation>
+  static void correct_with(FlowSolver::Impl& s, double dt, VelocityField& out, const Interpolation& interp) {
     const auto& lay = s.lay;
+    const FaceGeometry<A> face(s);
     const double* phi = s.u[A].data();
     const double* hat = out[A].data();
     double* lo = s.scratch_lo[A].data();
@@ -150,12 +128,9 @@ class SemiLagrangian final : public AdvectionScheme {
           const long f = base + i;
           if (st[f] != kActive) continue;
           const int ijk[3] = {i, j, k};
-          double v[3];
-          face_velocity<A>(s, f, ijk[A], v);
           double x[3];
-          for (int d = 0; d < 3; ++d)
-            x[d] = (d == A ? s.ax[d].node(ijk[d]) : s.ax[d].centre(ijk[d])) + dt * v[d];
-          const double back = detail::trilinear(hat, lay, s.ax.data(), A, x);
+          face.point(f, ijk, dt, x);
+          const double back = interp.trilinear(hat, x);
           const double corrected = hat[f] + 0.5 * (phi[f] - back);
           // The result lands in lo[] (read just before) so that `hat` stays intact for neighbours.
           lo[f] = (corrected < lo[f] || corrected > hi[f]) ? hat[f] : corrected;

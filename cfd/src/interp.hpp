@@ -55,14 +55,9 @@ __attribute__((always_inline)) inline void position(const AxisGeom& g, bool on_n
   t = (x - g.centre(i)) / g.dc(i + 1);
 }
 
-// Trilinear value of component a (array f) at x; min/max of the eight corners when asked.
-__attribute__((always_inline)) inline double trilinear(const double* f, const Layout& lay, const AxisGeom* ax, int a, const double x[3],
-                        double* lo = nullptr, double* hi = nullptr) {
-  int i[3];
-  double t[3];
-  for (int d = 0; d < 3; ++d) position(ax[d], d == a, fold(ax[d], x[d]), i[d], t[d]);
-  const long base = lay.idx(i[0], i[1], i[2]);
-  const long s0 = lay.s[0], s1 = lay.s[1], s2 = lay.s[2];
+// The eight corners from `base` (strides s0, s1, s2) blended with weights t; their min/max when asked.
+__attribute__((always_inline)) inline double blend_corners(const double* f, long base, long s0, long s1, long s2,
+                                                           const double t[3], double* lo, double* hi) {
   const double c000 = f[base], c100 = f[base + s0], c010 = f[base + s1], c110 = f[base + s0 + s1];
   const double c001 = f[base + s2], c101 = f[base + s0 + s2], c011 = f[base + s1 + s2],
                c111 = f[base + s0 + s1 + s2];
@@ -75,6 +70,26 @@ __attribute__((always_inline)) inline double trilinear(const double* f, const La
   const double y0 = x00 + t[1] * (x10 - x00), y1 = x01 + t[1] * (x11 - x01);
   return y0 + t[2] * (y1 - y0);
 }
+
+// Trilinear value of component a (array f) at x; min/max of the eight corners when asked.
+__attribute__((always_inline)) inline double trilinear(const double* f, const Layout& lay, const AxisGeom* ax, int a, const double x[3],
+                        double* lo = nullptr, double* hi = nullptr) {
+  int i[3];
+  double t[3];
+  for (int d = 0; d < 3; ++d) position(ax[d], d == a, fold(ax[d], x[d]), i[d], t[d]);
+  return blend_corners(f, lay.idx(i[0], i[1], i[2]), lay.s[0], lay.s[1], lay.s[2], t, lo, hi);
+}
+
+// trilinear() as an object, for code that takes either this or a UniformBox.
+struct GeneralAxes {
+  const Layout& lay;
+  const AxisGeom* ax;
+  int a;
+  __attribute__((always_inline)) double trilinear(const double* f, const double x[3], double* lo = nullptr,
+                                                  double* hi = nullptr) const {
+    return detail::trilinear(f, lay, ax, a, x, lo, hi);
+  }
+};
 
 // trilinear() for one component on a box whose three axes are uniform and not periodic, with every
 // axis fact copied into the object: the same operations in the same order as fold() + position() +
@@ -106,19 +121,7 @@ struct UniformBox {
       i[d] = std::clamp(static_cast<int>(sd + 2.0) - 2, i_min[d], i_max[d]);
       t[d] = sd - i[d];
     }
-    const long base = offset + i[0] * s[0] + i[1] * s[1] + i[2] * s[2];
-    const long s0 = s[0], s1 = s[1], s2 = s[2];
-    const double c000 = f[base], c100 = f[base + s0], c010 = f[base + s1], c110 = f[base + s0 + s1];
-    const double c001 = f[base + s2], c101 = f[base + s0 + s2], c011 = f[base + s1 + s2],
-                 c111 = f[base + s0 + s1 + s2];
-    if (cmin) {
-      *cmin = std::min({c000, c100, c010, c110, c001, c101, c011, c111});
-      *cmax = std::max({c000, c100, c010, c110, c001, c101, c011, c111});
-    }
-    const double x00 = c000 + t[0] * (c100 - c000), x10 = c010 + t[0] * (c110 - c010);
-    const double x01 = c001 + t[0] * (c101 - c001), x11 = c011 + t[0] * (c111 - c011);
-    const double y0 = x00 + t[1] * (x10 - x00), y1 = x01 + t[1] * (x11 - x01);
-    return y0 + t[2] * (y1 - y0);
+    return blend_corners(f, offset + i[0] * s[0] + i[1] * s[1] + i[2] * s[2], s[0], s[1], s[2], t, cmin, cmax);
   }
   double lo[3], hi[3], origin[3], inv_h[3];
   int i_min[3], i_max[3];
