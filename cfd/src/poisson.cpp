@@ -48,6 +48,16 @@ double reduce_rows(int ny, int nz, bool parallel, std::vector<double>& partial, 
   for (int t = 0; t < used; ++t) total = combine(total, partial[t]);
   return total;
 }
+
+// Runs row(base, j, k) for every row (j, k) of a level's cells, base = the padded index of the
+// row's first cell; the rows split statically over the threads when the level is large enough.
+template <class Lvl, class Row>
+void for_each_row(const Lvl& L, Row row) {
+  const int ny = L.n[1], nz = L.n[2];
+#pragma omp parallel for collapse(2) schedule(static) if (L.parallel)
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j) row(L.idx(0, j, k), j, k);
+}
 }  // namespace
 
 void Multigrid::build_level_storage(Level& L) {
@@ -266,7 +276,7 @@ void Multigrid::exchange(const Level& L, double* v) const {
 
 void Multigrid::smooth(Level& L, int colour) {
   exchange(L, L.xv);
-  const int nx = L.n[0], ny = L.n[1], nz = L.n[2];
+  const int nx = L.n[0];
   const long s1 = L.s1, s2 = L.s2;
   const double* tx = L.t[0].data();
   const double* ty = L.t[1].data();
@@ -274,22 +284,19 @@ void Multigrid::smooth(Level& L, int colour) {
   const double* b = L.bv;
   const double* inv = L.inv_diag.data();
   double* x = L.xv;
-#pragma omp parallel for collapse(2) schedule(static) if (L.parallel)
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j) {
-      const long base = L.idx(0, j, k);
-      for (int i = (colour + j + k) & 1; i < nx; i += 2) {
-        const long c = base + i;
-        const double s = b[c] + tx[c] * x[c - 1] + tx[c + 1] * x[c + 1] + ty[c] * x[c - s1] +
-                         ty[c + s1] * x[c + s1] + tz[c] * x[c - s2] + tz[c + s2] * x[c + s2];
-        x[c] = s * inv[c];
-      }
+  for_each_row(L, [&](long base, int j, int k) {
+    for (int i = (colour + j + k) & 1; i < nx; i += 2) {
+      const long c = base + i;
+      const double s = b[c] + tx[c] * x[c - 1] + tx[c + 1] * x[c + 1] + ty[c] * x[c - s1] +
+                       ty[c + s1] * x[c + s1] + tz[c] * x[c - s2] + tz[c + s2] * x[c + s2];
+      x[c] = s * inv[c];
     }
+  });
 }
 
 void Multigrid::apply_operator(const Level& L, std::vector<double>& v, std::vector<double>& out) {
   exchange(L, v);
-  const int nx = L.n[0], ny = L.n[1], nz = L.n[2];
+  const int nx = L.n[0];
   const long s1 = L.s1, s2 = L.s2;
   const double* tx = L.t[0].data();
   const double* ty = L.t[1].data();
@@ -297,16 +304,13 @@ void Multigrid::apply_operator(const Level& L, std::vector<double>& v, std::vect
   const double* dg = L.diag.data();
   const double* x = v.data();
   double* o = out.data();
-#pragma omp parallel for collapse(2) schedule(static) if (L.parallel)
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j) {
-      const long base = L.idx(0, j, k);
-      for (int i = 0; i < nx; ++i) {
-        const long c = base + i;
-        o[c] = dg[c] * x[c] - (tx[c] * x[c - 1] + tx[c + 1] * x[c + 1] + ty[c] * x[c - s1] +
-                               ty[c + s1] * x[c + s1] + tz[c] * x[c - s2] + tz[c + s2] * x[c + s2]);
-      }
+  for_each_row(L, [&](long base, int, int) {
+    for (int i = 0; i < nx; ++i) {
+      const long c = base + i;
+      o[c] = dg[c] * x[c] - (tx[c] * x[c - 1] + tx[c + 1] * x[c + 1] + ty[c] * x[c - s1] +
+                             ty[c + s1] * x[c + s1] + tz[c] * x[c - s2] + tz[c + s2] * x[c + s2]);
     }
+  });
 }
 
 void Multigrid::restrict_residual(Level& f, Level& c) {
@@ -319,18 +323,15 @@ void Multigrid::restrict_residual(Level& f, Level& c) {
   const double* x = f.xv;
   const double* b = f.bv;
   double* r = f.residual.data();
-  const int nx = f.n[0], ny = f.n[1], nz = f.n[2];
-#pragma omp parallel for collapse(2) schedule(static) if (f.parallel)
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j) {
-      const long base = f.idx(0, j, k);
-      for (int i = 0; i < nx; ++i) {
-        const long q = base + i;
-        const double res = b[q] - (dg[q] * x[q] - (tx[q] * x[q - 1] + tx[q + 1] * x[q + 1] + ty[q] * x[q - s1] +
-                                                   ty[q + s1] * x[q + s1] + tz[q] * x[q - s2] + tz[q + s2] * x[q + s2]));
-        r[q] = dg[q] == 0.0 ? 0.0 : res;  // cells outside the problem add nothing
-      }
+  const int nx = f.n[0];
+  for_each_row(f, [&](long base, int, int) {
+    for (int i = 0; i < nx; ++i) {
+      const long q = base + i;
+      const double res = b[q] - (dg[q] * x[q] - (tx[q] * x[q - 1] + tx[q + 1] * x[q + 1] + ty[q] * x[q - s1] +
+                                                 ty[q + s1] * x[q + s1] + tz[q] * x[q - s2] + tz[q + s2] * x[q + s2]));
+      r[q] = dg[q] == 0.0 ? 0.0 : res;  // cells outside the problem add nothing
     }
+  });
   const int cnx = c.n[0], cny = c.n[1], cnz = c.n[2];
 #pragma omp parallel for collapse(2) schedule(static) if (f.parallel)
   for (int K = 0; K < cnz; ++K)
@@ -353,21 +354,17 @@ void Multigrid::restrict_residual(Level& f, Level& c) {
 }
 
 void Multigrid::prolong_add(const Level& c, Level& f) {
-  const int nx = f.n[0], ny = f.n[1], nz = f.n[2];
-#pragma omp parallel for collapse(2) schedule(static) if (f.parallel)
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j) {
-      const int K = c.coarsened[2] ? k / 2 : k, J = c.coarsened[1] ? j / 2 : j;
-      const long base = f.idx(0, j, k);
-      const long cbase = c.idx(0, J, K);
-      if (c.coarsened[0]) {
-        for (int i = 0; i < nx; ++i)
-          if (f.inv_diag[base + i] != 0.0) f.xv[base + i] += c.x[cbase + i / 2];
-      } else {
-        for (int i = 0; i < nx; ++i)
-          if (f.inv_diag[base + i] != 0.0) f.xv[base + i] += c.x[cbase + i];
-      }
+  const int nx = f.n[0];
+  for_each_row(f, [&](long base, int j, int k) {
+    const long cbase = c.idx(0, c.coarsened[1] ? j / 2 : j, c.coarsened[2] ? k / 2 : k);
+    if (c.coarsened[0]) {
+      for (int i = 0; i < nx; ++i)
+        if (f.inv_diag[base + i] != 0.0) f.xv[base + i] += c.x[cbase + i / 2];
+    } else {
+      for (int i = 0; i < nx; ++i)
+        if (f.inv_diag[base + i] != 0.0) f.xv[base + i] += c.x[cbase + i];
     }
+  });
 }
 
 void Multigrid::vcycle(int l) {
@@ -432,14 +429,11 @@ double Multigrid::mean(const Level& L, const std::vector<double>& v) const {
 
 void Multigrid::remove_mean(const Level& L, std::vector<double>& v) const {
   const double m = mean(L, v);
-  const int nx = L.n[0], ny = L.n[1], nz = L.n[2];
-#pragma omp parallel for collapse(2) schedule(static) if (L.parallel)
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j) {
-      const long base = L.idx(0, j, k);
-      for (int i = 0; i < nx; ++i)
-        if (L.inv_diag[base + i] != 0.0) v[base + i] -= m;
-    }
+  const int nx = L.n[0];
+  for_each_row(L, [&, m](long base, int, int) {
+    for (int i = 0; i < nx; ++i)
+      if (L.inv_diag[base + i] != 0.0) v[base + i] -= m;
+  });
 }
 
 PoissonStats Multigrid::solve(std::vector<double>& b, std::vector<double>& x,
@@ -458,18 +452,17 @@ PoissonStats Multigrid::solve(std::vector<double>& b, std::vector<double>& x,
     return reduce_rows(L.n[1], L.n[2], L.parallel, partial_, 0.0, row,
                        [](double a, double c) { return std::max(a, c); });
   };
-  // r = b - A x
-  apply_operator(L, x, r_);
   const int nx = L.n[0], ny = L.n[1], nz = L.n[2];
-#pragma omp parallel for collapse(2) schedule(static) if (L.parallel)
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j) {
-      const long base = L.idx(0, j, k);
+  auto residual = [&] {  // r = b - A x on the cells of the problem
+    apply_operator(L, x, r_);
+    for_each_row(L, [&](long base, int, int) {
       for (int i = 0; i < nx; ++i) {
         const long c = base + i;
         r_[c] = L.inv_diag[c] != 0.0 ? b[c] - r_[c] : 0.0;
       }
-    }
+    });
+  };
+  residual();
   st.initial_residual = st.residual = weighted_max(r_);
   if (st.residual <= tol) return st;
 
@@ -478,16 +471,7 @@ PoissonStats Multigrid::solve(std::vector<double>& b, std::vector<double>& x,
       apply_preconditioner(r_, z_);
       if (singular_) remove_mean(L, z_);
       for (long c = 0; c < L.size; ++c) x[c] += z_[c];
-      apply_operator(L, x, r_);
-#pragma omp parallel for collapse(2) schedule(static) if (L.parallel)
-      for (int k = 0; k < nz; ++k)
-        for (int j = 0; j < ny; ++j) {
-          const long base = L.idx(0, j, k);
-          for (int i = 0; i < nx; ++i) {
-            const long c = base + i;
-            r_[c] = L.inv_diag[c] != 0.0 ? b[c] - r_[c] : 0.0;
-          }
-        }
+      residual();
       st.iterations = it;
       st.residual = weighted_max(r_);
       if (st.residual <= tol) return st;
@@ -525,15 +509,9 @@ PoissonStats Multigrid::solve(std::vector<double>& b, std::vector<double>& x,
     const double rz_new = dot(L, r_, z_);
     const double beta = rz_new / rz;
     rz = rz_new;
-#pragma omp parallel for collapse(2) schedule(static) if (L.parallel)
-    for (int k = 0; k < nz; ++k)
-      for (int j = 0; j < ny; ++j) {
-        const long base = L.idx(0, j, k);
-        for (int i = 0; i < nx; ++i) {
-          const long c = base + i;
-          p_[c] = z_[c] + beta * p_[c];
-        }
-      }
+    for_each_row(L, [&, beta](long base, int, int) {
+      for (int i = 0; i < nx; ++i) p_[base + i] = z_[base + i] + beta * p_[base + i];
+    });
   }
   st.converged = st.residual <= tol;
   return st;
