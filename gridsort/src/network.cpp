@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 
@@ -190,15 +191,29 @@ torch::Tensor standardise(const torch::Tensor& u8_bhwc, const Standardisation& s
   return x.permute({0, 3, 1, 2}).contiguous();
 }
 
+// at::set_num_threads also rebuilds LibTorch's pthreadpool (caffe2::PThreadPool::set_thread_count
+// creates a new pool, whose worker spins before it sleeps). Called twice per forecast, that made one
+// streaming frame on 2 threads 34 ms instead of 8. So LibTorch's count is set only when it changes,
+// and per scope only the OpenMP count (what LibTorch's CPU kernels and oneDNN run on) is set and
+// restored.
 TorchThreads::TorchThreads(int threads) {
   if (threads <= 0) return;
   previous_ = omp_get_max_threads();
   active_ = true;
-  at::set_num_threads(threads);
+  static std::mutex mutex;
+  static int torch_threads = 0;
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (torch_threads != threads) {
+      at::set_num_threads(threads);
+      torch_threads = threads;
+    }
+  }
+  omp_set_num_threads(threads);
 }
 
 TorchThreads::~TorchThreads() {
-  if (active_) at::set_num_threads(previous_);
+  if (active_) omp_set_num_threads(previous_);
 }
 
 std::string weights_to_bytes(GridPredictor& net) {
