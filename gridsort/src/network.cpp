@@ -6,6 +6,7 @@
 #include <omp.h>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <mutex>
@@ -140,8 +141,81 @@ torch::Tensor GridPredictorImpl::step(const torch::Tensor& features, LstmState& 
 
 torch::Tensor GridPredictorImpl::decode(const torch::Tensor& top_h) {
   torch::Tensor x = top_h;
-  for (auto& d : decoder) x = torch::relu(d.up ? d.up->forward(x) : d.same->forward(x));
+  const bool by_phases = !is_training() && !torch::GradMode::is_enabled() && x.device().is_cpu();
+  for (auto& d : decoder) {
+    if (d.up)
+      x = by_phases ? transposed_by_phases(d, x) : d.up->forward(x);
+    else
+      x = d.same->forward(x);
+    x = torch::relu(x);
+  }
   return head->forward(x);
+}
+
+namespace {
+// One axis of a transposed convolution (kernel k, stride s, padding p, output = s x input):
+// output index s m + a takes input m + s0[a] + t with tap r[a] + (J[a] - 1 - t) s, t < J[a].
+struct PhaseAxis {
+  int64_t s = 1, first = 0, last = 0;  // input offsets first..last cover every phase's window
+  std::vector<int64_t> s0, J, r;
+  PhaseAxis(int64_t k, int64_t stride, int64_t p) : s(stride) {
+    for (int64_t a = 0; a < s; ++a) {
+      const int64_t q = (a + p) / s, rem = (a + p) % s, taps = (k - rem + s - 1) / s;
+      r.push_back(rem);
+      J.push_back(taps);
+      s0.push_back(q - taps + 1);
+    }
+    first = *std::min_element(s0.begin(), s0.end());
+    last = first;
+    for (int64_t a = 0; a < s; ++a) last = std::max(last, s0[a] + J[a] - 1);
+  }
+  int64_t width() const { return last - first + 1; }
+  int64_t position(int64_t a, int64_t t) const { return s0[a] - first + t; }
+  int64_t tap(int64_t a, int64_t t) const { return r[a] + (J[a] - 1 - t) * s; }
+};
+}  // namespace
+
+torch::Tensor GridPredictorImpl::transposed_by_phases(DecoderLayer& d, const torch::Tensor& x) {
+  auto& pc = d.phases;
+  const auto& w = d.up->weight;  // [Cin, Cout, k_r, k_c]
+  const auto& o = d.up->options;
+  if (pc.source != w.data_ptr() || pc.version != w._version()) {
+    // The phases assume what the constructor builds: output = stride x input, no dilation, groups 1.
+    for (int d2 = 0; d2 < 2; ++d2)
+      if ((*o.output_padding())[d2] != (*o.stride())[d2] + 2 * (*c10::get<torch::ExpandingArray<2>>(
+                                                                   o.padding()))[d2] - w.size(2 + d2) ||
+          (*o.dilation())[d2] != 1 || o.groups() != 1)
+        return d.up->forward(x);
+    const int64_t cin = w.size(0), cout = w.size(1);
+    const auto& padding = c10::get<torch::ExpandingArray<2>>(o.padding());
+    const PhaseAxis rows(w.size(2), (*o.stride())[0], (*padding)[0]);
+    const PhaseAxis cols(w.size(3), (*o.stride())[1], (*padding)[1]);
+    auto wc = torch::zeros({cout, rows.s, cols.s, cin, rows.width(), cols.width()}, w.options());
+    const auto wt = w.detach().transpose(0, 1);  // [Cout, Cin, k_r, k_c]
+    for (int64_t a = 0; a < rows.s; ++a)
+      for (int64_t b = 0; b < cols.s; ++b)
+        for (int64_t tr = 0; tr < rows.J[a]; ++tr)
+          for (int64_t tc = 0; tc < cols.J[b]; ++tc)
+            wc.select(1, a).select(1, b).select(2, rows.position(a, tr)).select(2, cols.position(b, tc))
+                .copy_(wt.select(2, rows.tap(a, tr)).select(2, cols.tap(b, tc)));
+    pc.weight = wc.reshape({cout * rows.s * cols.s, cin, rows.width(), cols.width()});
+    pc.bias = d.up->bias.defined() ? d.up->bias.detach().repeat_interleave(rows.s * cols.s)
+                                   : torch::Tensor();
+    pc.stride[0] = rows.s;
+    pc.stride[1] = cols.s;
+    // Input m + first .. m + last for m = 0 .. size-1; negative padding crops.
+    pc.pad[0] = -cols.first;
+    pc.pad[1] = cols.last;
+    pc.pad[2] = -rows.first;
+    pc.pad[3] = rows.last;
+    pc.source = w.data_ptr();
+    pc.version = w._version();
+  }
+  const int64_t B = x.size(0), H = x.size(2), W = x.size(3), sr = pc.stride[0], sc = pc.stride[1];
+  const auto padded = torch::constant_pad_nd(x, {pc.pad[0], pc.pad[1], pc.pad[2], pc.pad[3]});
+  const auto y = torch::conv2d(padded, pc.weight, pc.bias);  // [B, Cout * sr * sc, H, W]
+  const int64_t cout = y.size(1) / (sr * sc);
+  return y.view({B, cout, sr, sc, H, W}).permute({0, 1, 4, 2, 5, 3}).reshape({B, cout, H * sr, W * sc});
 }
 
 torch::Tensor GridPredictorImpl::forward_sequence(const torch::Tensor& frames, int first_output) {

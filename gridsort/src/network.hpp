@@ -48,10 +48,25 @@ struct GridPredictorImpl : torch::nn::Module {
   // Layers held by type and called directly: through nn::Sequential's type-erased calls the
   // encoder took 2.4 ms of CPU per frame instead of 0.4 ms (LibTorch 1.13, measured).
   std::vector<torch::nn::Conv2d> encoder;
+  // The transposed convolution rewritten for inference as one ordinary convolution with a kernel
+  // per output phase (sub-pixel convolution, Shi et al. 2016) and a pixel shuffle: LibTorch 1.13
+  // runs a transposed convolution as im2col + GEMM on one thread (2.3 of 7.8 ms of a fast-preset
+  // frame); as an ordinary convolution it goes to oneDNN. Built from `up`'s weights when they change.
+  struct PhaseConvolution {
+    torch::Tensor weight, bias;  // [Cout * s_r * s_c, Cin, J_r, J_c], [Cout * s_r * s_c]
+    int64_t stride[2] = {1, 1};
+    int64_t pad[4] = {0, 0, 0, 0};  // constant_pad_nd order: cols before, after, rows before, after
+    const void* source = nullptr;   // `up`'s weight storage and version it was built from
+    int64_t version = -1;
+  };
   struct DecoderLayer {
     torch::nn::ConvTranspose2d up{nullptr};  // stride > 1
     torch::nn::Conv2d same{nullptr};         // stride 1
+    PhaseConvolution phases;
   };
+  // up(x) through `phases` (same result to float rounding). Used when not training, with no grad,
+  // on the CPU; training and the GPU keep the module.
+  static torch::Tensor transposed_by_phases(DecoderLayer& d, const torch::Tensor& x);
   std::vector<DecoderLayer> decoder;
   std::vector<ConvLSTMCell> cells;
   torch::nn::Conv2d head{nullptr};
