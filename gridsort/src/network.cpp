@@ -180,14 +180,13 @@ torch::Tensor GridPredictorImpl::transposed_by_phases(DecoderLayer& d, const tor
   const auto& w = d.up->weight;  // [Cin, Cout, k_r, k_c]
   const auto& o = d.up->options;
   if (pc.source != w.data_ptr() || pc.version != w._version()) {
+    const auto& padding = c10::get<torch::ExpandingArray<2>>(o.padding());
     // The phases assume what the constructor builds: output = stride x input, no dilation, groups 1.
-    for (int d2 = 0; d2 < 2; ++d2)
-      if ((*o.output_padding())[d2] != (*o.stride())[d2] + 2 * (*c10::get<torch::ExpandingArray<2>>(
-                                                                   o.padding()))[d2] - w.size(2 + d2) ||
-          (*o.dilation())[d2] != 1 || o.groups() != 1)
+    for (int a = 0; a < 2; ++a)
+      if ((*o.output_padding())[a] != (*o.stride())[a] + 2 * (*padding)[a] - w.size(2 + a) ||
+          (*o.dilation())[a] != 1 || o.groups() != 1)
         return d.up->forward(x);
     const int64_t cin = w.size(0), cout = w.size(1);
-    const auto& padding = c10::get<torch::ExpandingArray<2>>(o.padding());
     const PhaseAxis rows(w.size(2), (*o.stride())[0], (*padding)[0]);
     const PhaseAxis cols(w.size(3), (*o.stride())[1], (*padding)[1]);
     auto wc = torch::zeros({cout, rows.s, cols.s, cin, rows.width(), cols.width()}, w.options());
