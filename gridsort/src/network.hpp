@@ -50,8 +50,9 @@ struct GridPredictorImpl : torch::nn::Module {
   std::vector<torch::nn::Conv2d> encoder;
   // The transposed convolution rewritten for inference as one ordinary convolution with a kernel
   // per output phase (sub-pixel convolution, Shi et al. 2016) and a pixel shuffle: LibTorch 1.13
-  // runs a transposed convolution as im2col + GEMM on one thread (2.3 of 7.8 ms of a fast-preset
-  // frame); as an ordinary convolution it goes to oneDNN. Built from `up`'s weights when they change.
+  // runs a transposed convolution as GEMM + col2im, 2.3 of 7.8 ms of a fast-preset frame on one
+  // thread and no faster on two; as an ordinary convolution it goes to oneDNN. Built from `up`'s
+  // weights when they change.
   struct PhaseConvolution {
     torch::Tensor weight, bias;  // [Cout * s_r * s_c, Cin, J_r, J_c], [Cout * s_r * s_c]
     int64_t stride[2] = {1, 1};
