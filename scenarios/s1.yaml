@@ -100,8 +100,11 @@ algorithm:
   name: predictive-tracking
   gridsort:                 # with --algorithm gridsort
     eject_probability: 0.6  # brick pixels only where the forecast is >= 60 % sure; chosen on the
-                            # demo, seed 7 (TNR/TPR): most likely class 0.948/0.882, 0.6 0.952/0.906,
-                            # 0.7 0.904/0.931 (the fast model blurs particles wider than they are)
+                            # demo, seed 7 (TNR/TPR), streaming model: most likely class 0.948/0.882,
+                            # 0.6 0.952/0.906, 0.7 0.904/0.931 (its blobs are wider than the particles).
+                            # Window model (the default), most likely / 0.6 / 0.7: seed 7 0.996/0.953,
+                            # 0.984/0.957, 0.980/0.965; seed 1 0.974/0.943, 0.974/0.950, 0.955/0.957:
+                            # even within the intervals, so 0.6 stays
 
 output:
   vtk_interval: 0.1       # s: 300 frames over the run is enough to watch it in ParaView

@@ -16,7 +16,7 @@
 namespace sortsim::gridsort {
 
 struct GridsortSettings {
-  std::string model = "gridsort-fast.model";  // file; relative: scenario folder, then models/
+  std::string model = "gridsort-fast-window.model";  // relative: scenario folder, then models/
   std::string mode = "model";                 // "model" (as trained), "window", "streaming"
   int threads = 0;                            // 0: the process's OpenMP default
   std::string device = "cpu";
