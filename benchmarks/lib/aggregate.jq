@@ -1,7 +1,8 @@
 # Aggregates the raw JSON lines of all repeats (slurped: one array) into one line per
 # (bench, metric): the median value over the repeats, with min and max.
 # With $base (an array of the baseline's lines) each line also gets the baseline's value, the
-# change (new / baseline) and a status, judged against the noise band (see benchmarks/README.md).
+# change (new / baseline) and a status, judged against the noise band (see benchmarks/README.md);
+# a time or rate whose baseline came from another host is "other-host", not judged.
 def median: sort | if length == 0 then null
   elif length % 2 == 1 then .[(length / 2) | floor]
   else (.[length / 2 - 1] + .[length / 2]) / 2 end;
@@ -42,9 +43,13 @@ group_by([.bench, .metric])
            | (if (($cur.repeats // 1) >= 3 and ($old.repeats // 1) >= 3) then
                 ([1.10, ($cur | spread // 1), ($old | spread // 1)] | max)
               else 1.6 end) as $band
+           # A time or rate from another CPU says nothing about this code (hosts change between
+           # sessions); lines without a host (older baselines) are taken as the same machine.
+           | ($k != "exact" and $old.host != null and $cur.host != null and $old.host != $cur.host) as $other
            | $cur + {baseline_value: $old.value, change: $ch,
                      noise_band: (if $k == "exact" then null else $band end),
-                     status: (if $ch == null then "changed"
+                     status: (if $other then "other-host"
+                              elif $ch == null then "changed"
                               elif $k == "exact" then (if (($cur.value - $old.value) | fabs) <= 1e-9 * ([($old.value | fabs), 1e-300] | max) then "ok" else "changed" end)
                               elif $ch > $band then (if $k == "time" then "slower" else "faster" end)
                               elif $ch < 1 / $band then (if $k == "time" then "faster" else "slower" end)

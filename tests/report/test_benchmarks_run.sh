@@ -84,5 +84,24 @@ check "unreadable baseline is refused" 2 "$rc_bad"
 check "bad --repeats is refused" 2 "$rc_rep"
 check "--list shows discovered benchmarks" "good $tmp/good/bench_assign.sh" "$("$run" --bench-dir "$tmp/good" --build-dir "$tmp/nobuild" --list)"
 
+# The host is on every line; a timed figure from another host is not judged, an exact one still is.
+check "host on every line" 0 "$(jq -c 'select((.host | type) != "string" or .host == "")' "$tmp/out1" | wc -l)"
+cat > "$tmp/base_other.jsonl" << 'EOF'
+{"bench": "assignment", "metric": "n400", "value": 5, "unit": "ms", "repeats": 3, "min": 4.8, "max": 5.3, "host": "other cpu, 2 cores"}
+{"bench": "assignment", "metric": "params", "value": 41, "unit": "", "host": "other cpu, 2 cores"}
+EOF
+echo 0 > "$tmp/count"
+set +e
+SORTSIM_BENCH_HOST="this cpu, 2 cores" "$run" --bench-dir "$tmp/good" --build-dir "$tmp/nobuild" --repeats 3 \
+  --baseline "$tmp/base_other.jsonl" > "$tmp/out4" 2> /dev/null
+set -e
+check "SORTSIM_BENCH_HOST names the host" "this cpu, 2 cores" "$(jq -r 'select(.metric == "n400") | .host' "$tmp/out4")"
+check "2x slower on another host is not judged" other-host "$(jq -r 'select(.metric == "n400") | .status' "$tmp/out4")"
+check "an exact figure is judged across hosts" changed "$(jq -r 'select(.metric == "params") | .status' "$tmp/out4")"
+echo 0 > "$tmp/count"
+SORTSIM_BENCH_HOST="other cpu, 2 cores" "$run" --bench-dir "$tmp/good" --build-dir "$tmp/nobuild" --repeats 3 \
+  --baseline "$tmp/base_other.jsonl" > "$tmp/out5" 2> /dev/null || true
+check "the same host is judged" slower "$(jq -r 'select(.metric == "n400") | .status' "$tmp/out5")"
+
 echo "$passes passed, $fails failed"
 exit $((fails > 0))
