@@ -36,6 +36,42 @@ std::pair<torch::Tensor, torch::Tensor> ConvLSTMCellImpl::forward(const torch::T
   return {h_next, c_next};
 }
 
+const ConvLSTMCellImpl::SplitWeights& ConvLSTMCellImpl::split() {
+  const auto& w = gates->weight;  // [4F, C_in + F, k, k]
+  if (split_.source != w.data_ptr() || split_.version != w._version()) {
+    const int64_t in = w.size(1) - filters;
+    split_.input = w.detach().slice(1, 0, in).contiguous();
+    split_.hidden = w.detach().slice(1, in).contiguous();
+    split_.source = w.data_ptr();
+    split_.version = w._version();
+  }
+  return split_;
+}
+
+namespace {
+std::vector<int64_t> padding_of(const nn::Conv2d& conv) {
+  const auto& p = c10::get<torch::ExpandingArray<2>>(conv->options.padding());
+  return {(*p)[0], (*p)[1]};
+}
+}  // namespace
+
+torch::Tensor ConvLSTMCellImpl::input_gates(const torch::Tensor& x) {
+  return torch::conv2d(x, split().input, gates->bias, 1, padding_of(gates));
+}
+
+std::pair<torch::Tensor, torch::Tensor> ConvLSTMCellImpl::forward_from_input_gates(
+    const torch::Tensor& x_gates, const torch::Tensor& h, const torch::Tensor& c, bool zero_state) {
+  const auto g = (zero_state ? x_gates
+                             : x_gates + torch::conv2d(h, split().hidden, {}, 1, padding_of(gates)))
+                     .chunk(4, 1);
+  const auto i = torch::sigmoid(g[0]);
+  const auto cell = torch::tanh(g[2]);
+  const auto o = torch::sigmoid(g[3]);
+  auto c_next = zero_state ? i * cell : torch::sigmoid(g[1]) * c + i * cell;
+  auto h_next = o * torch::tanh(c_next);
+  return {h_next, c_next};
+}
+
 GridPredictorImpl::GridPredictorImpl(const ModelSpec& s) : spec(s), shapes(spec_shapes(s)) {
   int in = s.input_channels;
   for (std::size_t i = 0; i < s.encoder.size(); ++i) {
@@ -135,6 +171,24 @@ torch::Tensor GridPredictorImpl::step(const torch::Tensor& features, LstmState& 
     state.h[l] = h;
     state.c[l] = c;
     x = h;
+  }
+  return x;
+}
+
+torch::Tensor GridPredictorImpl::window_from_input_gates(
+    const std::vector<torch::Tensor>& first_layer_gates) {
+  if (first_layer_gates.empty()) throw std::logic_error("window_from_input_gates: empty window");
+  LstmState state = zero_state(first_layer_gates.front().size(0), first_layer_gates.front().options());
+  torch::Tensor x;
+  for (std::size_t t = 0; t < first_layer_gates.size(); ++t) {
+    const bool first = t == 0;
+    for (std::size_t l = 0; l < cells.size(); ++l) {
+      const auto gx = l == 0 ? first_layer_gates[t] : cells[l]->input_gates(x);
+      auto [h, c] = cells[l]->forward_from_input_gates(gx, state.h[l], state.c[l], first);
+      state.h[l] = h;
+      state.c[l] = c;
+      x = h;
+    }
   }
   return x;
 }

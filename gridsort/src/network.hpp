@@ -19,8 +19,25 @@ struct ConvLSTMCellImpl : torch::nn::Module {
   // (h, c) -> (h', c')
   std::pair<torch::Tensor, torch::Tensor> forward(const torch::Tensor& x, const torch::Tensor& h,
                                                   const torch::Tensor& c);
+  // The same gates split by what they read (inference): conv(x, W_x) + b, which depends on the
+  // input only, plus conv(h, W_h). A window of the paper's mode re-runs every frame N times from
+  // zero state; the first layer's input part can be computed once per frame and kept, and at the
+  // window's first step h = c = 0 leaves only the input part. Equal to forward() to float rounding.
+  torch::Tensor input_gates(const torch::Tensor& x);
+  std::pair<torch::Tensor, torch::Tensor> forward_from_input_gates(const torch::Tensor& x_gates,
+                                                                   const torch::Tensor& h,
+                                                                   const torch::Tensor& c,
+                                                                   bool zero_state);
   torch::nn::Conv2d gates{nullptr};
   int filters = 0;
+
+ private:
+  struct SplitWeights {
+    torch::Tensor input, hidden;  // [4F, C_in, k, k], [4F, F, k, k], contiguous
+    const void* source = nullptr;  // gates' weight storage and version they were cut from
+    int64_t version = -1;
+  } split_;
+  const SplitWeights& split();
 };
 TORCH_MODULE(ConvLSTMCell);
 
@@ -36,6 +53,9 @@ struct GridPredictorImpl : torch::nn::Module {
   LstmState zero_state(int64_t batch, const torch::TensorOptions& options) const;
   // One ConvLSTM step through all layers; returns the top layer's h.
   torch::Tensor step(const torch::Tensor& features, LstmState& state);
+  // Window mode at inference: the first layer's input gates of each frame (cells[0]->input_gates
+  // of its features), oldest first; runs them from zero state and returns the top layer's h.
+  torch::Tensor window_from_input_gates(const std::vector<torch::Tensor>& first_layer_gates);
   // Top h [B, F, h, w] -> logits [B, classes, H_pred, W_pred].
   torch::Tensor decode(const torch::Tensor& top_h);
   // Frames [B, T, 3, H, W] from zero state; logits of the steps t >= first_output, stacked as

@@ -71,7 +71,10 @@ struct ForecastRunner::Impl {
   int out_h, out_w, threads;
   int N, warmup;
   long long seen = 0;
-  std::deque<torch::Tensor> features;  // window: encoder outputs of the last N frames
+  // Window: the first ConvLSTM layer's input gates of the last N frames (the part of the window's
+  // work that depends on one frame only, computed once per frame: a fast-preset window frame took
+  // 15.4 ms instead of 19.3 on one thread, measured 2026-12-22).
+  std::deque<torch::Tensor> first_layer_gates;
   std::deque<cv::Mat> inputs;          // window: the last N input parts (for checkpoints)
   LstmState state;                     // streaming
   cv::Mat class_map, probs;
@@ -135,18 +138,16 @@ bool ForecastRunner::push(const cv::Mat& input_rgb) {
     r.output(m.net->decode(h));
     return true;
   }
-  r.features.push_back(feats);
+  r.first_layer_gates.push_back(m.net->cells.front()->input_gates(feats));
   r.inputs.push_back(input_rgb.clone());
-  if (static_cast<int>(r.features.size()) > r.N) {
-    r.features.pop_front();
+  if (static_cast<int>(r.first_layer_gates.size()) > r.N) {
+    r.first_layer_gates.pop_front();
     r.inputs.pop_front();
   }
-  if (static_cast<int>(r.features.size()) < r.N) return false;
-  // The paper's way: the window from zero state; only the encoder's work is reused.
-  r.zero();
-  torch::Tensor h;
-  for (const auto& f : r.features) h = m.net->step(f, r.state);
-  r.output(m.net->decode(h));
+  if (static_cast<int>(r.first_layer_gates.size()) < r.N) return false;
+  // The paper's way: the window from zero state; only per-frame work is reused.
+  const std::vector<torch::Tensor> window(r.first_layer_gates.begin(), r.first_layer_gates.end());
+  r.output(m.net->decode(m.net->window_from_input_gates(window)));
   return true;
 }
 
@@ -158,7 +159,7 @@ const Model& ForecastRunner::model() const { return impl_->model; }
 
 void ForecastRunner::reset() {
   impl_->seen = 0;
-  impl_->features.clear();
+  impl_->first_layer_gates.clear();
   impl_->inputs.clear();
   impl_->zero();
 }
@@ -202,13 +203,13 @@ void ForecastRunner::load_state(ArchiveReader& in) {
       std::memcpy(f.data, bytes.data(), bytes.size());
       frames.push_back(f);
     }
-    // Re-encoding the kept frames gives the same features bit for bit (same code, same threads).
+    // Re-encoding the kept frames gives the same gates bit for bit (same code, same threads).
     auto& m = *r.model.impl();
     TorchThreads threads(r.threads);
     torch::NoGradGuard no_grad;
     m.net->eval();
     for (const auto& f : frames) {
-      r.features.push_back(m.net->encode(prepare(m, f)));
+      r.first_layer_gates.push_back(m.net->cells.front()->input_gates(m.net->encode(prepare(m, f))));
       r.inputs.push_back(f);
     }
   } else {
