@@ -12,6 +12,7 @@
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 namespace sortsim::gridsort {
 
@@ -23,17 +24,23 @@ ConvLSTMCellImpl::ConvLSTMCellImpl(int in_channels, int f, int kernel) : filters
       "gates", nn::Conv2d(nn::Conv2dOptions(in_channels + f, 4 * f, kernel).padding(kernel / 2)));
 }
 
+namespace {
+// The gates (i, f, cell, o stacked on dim 1) -> (h', c'). An undefined c is the zero state: f c drops.
+std::pair<torch::Tensor, torch::Tensor> lstm_update(const torch::Tensor& gates, const torch::Tensor& c) {
+  const auto g = gates.chunk(4, 1);
+  const auto i = torch::sigmoid(g[0]);
+  const auto cell = torch::tanh(g[2]);
+  const auto o = torch::sigmoid(g[3]);
+  auto c_next = c.defined() ? torch::sigmoid(g[1]) * c + i * cell : i * cell;
+  auto h_next = o * torch::tanh(c_next);
+  return {h_next, c_next};
+}
+}  // namespace
+
 std::pair<torch::Tensor, torch::Tensor> ConvLSTMCellImpl::forward(const torch::Tensor& x,
                                                                   const torch::Tensor& h,
                                                                   const torch::Tensor& c) {
-  const auto g = gates->forward(torch::cat({x, h}, 1)).chunk(4, 1);
-  const auto i = torch::sigmoid(g[0]);
-  const auto f = torch::sigmoid(g[1]);
-  const auto cell = torch::tanh(g[2]);
-  const auto o = torch::sigmoid(g[3]);
-  auto c_next = f * c + i * cell;
-  auto h_next = o * torch::tanh(c_next);
-  return {h_next, c_next};
+  return lstm_update(gates->forward(torch::cat({x, h}, 1)), c);
 }
 
 const ConvLSTMCellImpl::SplitWeights& ConvLSTMCellImpl::split() {
@@ -61,15 +68,8 @@ torch::Tensor ConvLSTMCellImpl::input_gates(const torch::Tensor& x) {
 
 std::pair<torch::Tensor, torch::Tensor> ConvLSTMCellImpl::forward_from_input_gates(
     const torch::Tensor& x_gates, const torch::Tensor& h, const torch::Tensor& c, bool zero_state) {
-  const auto g = (zero_state ? x_gates
-                             : x_gates + torch::conv2d(h, split().hidden, {}, 1, padding_of(gates)))
-                     .chunk(4, 1);
-  const auto i = torch::sigmoid(g[0]);
-  const auto cell = torch::tanh(g[2]);
-  const auto o = torch::sigmoid(g[3]);
-  auto c_next = zero_state ? i * cell : torch::sigmoid(g[1]) * c + i * cell;
-  auto h_next = o * torch::tanh(c_next);
-  return {h_next, c_next};
+  if (zero_state) return lstm_update(x_gates, {});
+  return lstm_update(x_gates + torch::conv2d(h, split().hidden, {}, 1, padding_of(gates)), c);
 }
 
 GridPredictorImpl::GridPredictorImpl(const ModelSpec& s) : spec(s), shapes(spec_shapes(s)) {
@@ -178,18 +178,15 @@ torch::Tensor GridPredictorImpl::step(const torch::Tensor& features, LstmState& 
 torch::Tensor GridPredictorImpl::window_from_input_gates(
     const std::vector<torch::Tensor>& first_layer_gates) {
   if (first_layer_gates.empty()) throw std::logic_error("window_from_input_gates: empty window");
-  LstmState state = zero_state(first_layer_gates.front().size(0), first_layer_gates.front().options());
+  // No zero tensors: the first step does not read the state.
+  std::vector<torch::Tensor> h(cells.size()), c(cells.size());
   torch::Tensor x;
-  for (std::size_t t = 0; t < first_layer_gates.size(); ++t) {
-    const bool first = t == 0;
+  for (std::size_t t = 0; t < first_layer_gates.size(); ++t)
     for (std::size_t l = 0; l < cells.size(); ++l) {
       const auto gx = l == 0 ? first_layer_gates[t] : cells[l]->input_gates(x);
-      auto [h, c] = cells[l]->forward_from_input_gates(gx, state.h[l], state.c[l], first);
-      state.h[l] = h;
-      state.c[l] = c;
-      x = h;
+      std::tie(h[l], c[l]) = cells[l]->forward_from_input_gates(gx, h[l], c[l], t == 0);
+      x = h[l];
     }
-  }
   return x;
 }
 
