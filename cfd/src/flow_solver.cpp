@@ -123,44 +123,37 @@ FlowSolver::Impl::Impl(const Settings& s, const std::vector<geometry::Part>& par
 // Largest rate of the explicit operators: sum_d |u_d| / h_d over cells (and inlet patches), and the
 // diagonal of the explicit diffusion operator nu * (sum of stencil coefficients incl. wall links).
 double FlowSolver::Impl::max_rate(double* cfl_rate, double* max_speed) const {
-  if (rate_valid) {
-    if (cfl_rate) *cfl_rate = rate_cache;
-    if (max_speed) *max_speed = speed_cache;
-    return rate_cache;
-  }
-  const auto& n = lay.n;
-  double rate = 0.0, speed = 0.0;
+  if (!rate_valid) {
+    const auto& n = lay.n;
+    double rate = 0.0, speed = 0.0;
 #pragma omp parallel for collapse(2) schedule(static) reduction(max : rate, speed) if (parallel)
-  for (int k = 0; k < n[2]; ++k)
-    for (int j = 0; j < n[1]; ++j)
-      for (int i = 0; i < n[0]; ++i) {
-        const long c = lay.idx(i, j, k);
-        if (!fluid[c]) continue;
-        double r = 0.0, s2 = 0.0;
-        for (int d = 0; d < 3; ++d) {
-          const double v = std::max(std::fabs(u[d][c]), std::fabs(u[d][c + lay.s[d]]));
-          r += v / ax[d].width(d == 0 ? i : (d == 1 ? j : k));
-          s2 += v * v;
+    for (int k = 0; k < n[2]; ++k)
+      for (int j = 0; j < n[1]; ++j)
+        for (int i = 0; i < n[0]; ++i) {
+          const long c = lay.idx(i, j, k);
+          if (!fluid[c]) continue;
+          double r = 0.0, s2 = 0.0;
+          cell_rate(c, i, j, k, r, s2);
+          rate = std::max(rate, r);
+          speed = std::max(speed, s2);
         }
-        rate = std::max(rate, r);
-        speed = std::max(speed, s2);
-      }
+    rate_cache = rate;
+    speed_cache = std::sqrt(speed);
+    rate_valid = true;
+  }
   // Boundary patches set their face velocity at the start of the next step: count it now. Volume
   // patches act through an implicit source whose effect shows in the face velocities above.
+  double rate = rate_cache;
   for (const auto& pd : patches) {
     if (pd.info.kind != PatchKind::Boundary) continue;
     double hmin = 1e300;
     for (int d = 0; d < 3; ++d) hmin = std::min(hmin, grid.min_width(d));
     rate = std::max(rate, std::fabs(pd.velocity) * pd.info.velocity_scale / hmin);
   }
-  rate_cache = rate;
-  speed_cache = std::sqrt(speed);
-  rate_valid = true;
   if (cfl_rate) *cfl_rate = rate;
   if (max_speed) *max_speed = speed_cache;
   return rate;
 }
-
 
 double FlowSolver::Impl::stable_dt() const {
   double conv = 0.0;
@@ -244,9 +237,8 @@ void FlowSolver::Impl::do_step(double dt) {
   if (eps_changed) update_pressure_coefficients();
   project(dt, u_ref);
   stats.seconds_pressure = wall_seconds_since(t_pressure);
-  rate_valid = false;
   fill_ghosts(u);
-  stats.divergence = divergence_norm(dt, u_ref);
+  stats.divergence = divergence_norm_and_rate(dt, u_ref);
   eps = eps_next;
   time += dt;
   ++step_count;
@@ -305,7 +297,6 @@ const PatchInfo& FlowSolver::patch(int index) const { return impl_->patches.at(i
 void FlowSolver::set_patch_velocity(int index, double velocity) {
   if (!std::isfinite(velocity)) throw std::invalid_argument("set_patch_velocity: not a number");
   impl_->patches.at(index).velocity = velocity;
-  impl_->rate_valid = false;
 }
 double FlowSolver::patch_velocity(int index) const { return impl_->patches.at(index).velocity; }
 

@@ -1,4 +1,5 @@
 #include "poisson.hpp"
+#include "poisson_rows.hpp"
 
 #include <omp.h>
 
@@ -285,12 +286,7 @@ void Multigrid::smooth(Level& L, int colour) {
   const double* inv = L.inv_diag.data();
   double* x = L.xv;
   for_each_row(L, [&](long base, int j, int k) {
-    for (int i = (colour + j + k) & 1; i < nx; i += 2) {
-      const long c = base + i;
-      const double s = b[c] + tx[c] * x[c - 1] + tx[c + 1] * x[c + 1] + ty[c] * x[c - s1] +
-                       ty[c + s1] * x[c + s1] + tz[c] * x[c - s2] + tz[c + s2] * x[c + s2];
-      x[c] = s * inv[c];
-    }
+    gauss_seidel_row(b, tx, ty, tz, inv, x, base, nx, s1, s2, (colour + j + k) & 1);
   });
 }
 
@@ -304,13 +300,7 @@ void Multigrid::apply_operator(const Level& L, std::vector<double>& v, std::vect
   const double* dg = L.diag.data();
   const double* x = v.data();
   double* o = out.data();
-  for_each_row(L, [&](long base, int, int) {
-    for (int i = 0; i < nx; ++i) {
-      const long c = base + i;
-      o[c] = dg[c] * x[c] - (tx[c] * x[c - 1] + tx[c + 1] * x[c + 1] + ty[c] * x[c - s1] +
-                             ty[c + s1] * x[c + s1] + tz[c] * x[c - s2] + tz[c + s2] * x[c + s2]);
-    }
-  });
+  for_each_row(L, [&](long base, int, int) { operator_row(dg, tx, ty, tz, x, o, base, nx, s1, s2); });
 }
 
 void Multigrid::restrict_residual(Level& f, Level& c) {
@@ -324,14 +314,7 @@ void Multigrid::restrict_residual(Level& f, Level& c) {
   const double* b = f.bv;
   double* r = f.residual.data();
   const int nx = f.n[0];
-  for_each_row(f, [&](long base, int, int) {
-    for (int i = 0; i < nx; ++i) {
-      const long q = base + i;
-      const double res = b[q] - (dg[q] * x[q] - (tx[q] * x[q - 1] + tx[q + 1] * x[q + 1] + ty[q] * x[q - s1] +
-                                                 ty[q + s1] * x[q + s1] + tz[q] * x[q - s2] + tz[q + s2] * x[q + s2]));
-      r[q] = dg[q] == 0.0 ? 0.0 : res;  // cells outside the problem add nothing
-    }
-  });
+  for_each_row(f, [&](long base, int, int) { residual_row(dg, tx, ty, tz, x, b, r, base, nx, s1, s2); });
   const int cnx = c.n[0], cny = c.n[1], cnz = c.n[2];
 #pragma omp parallel for collapse(2) schedule(static) if (f.parallel)
   for (int K = 0; K < cnz; ++K)

@@ -186,10 +186,10 @@ void FlowSolver::Impl::project(double dt, double u_ref, bool with_sources) {
   }
 }
 
-double FlowSolver::Impl::divergence_norm(double dt, double u_ref) const {
+double FlowSolver::Impl::divergence_norm_and_rate(double dt, double u_ref) {
   const auto& n = lay.n;
-  double worst = 0.0;
-#pragma omp parallel for collapse(2) schedule(static) reduction(max : worst) if (parallel)
+  double worst = 0.0, rate = 0.0, speed = 0.0;
+#pragma omp parallel for collapse(2) schedule(static) reduction(max : worst, rate, speed) if (parallel)
   for (int k = 0; k < n[2]; ++k)
     for (int j = 0; j < n[1]; ++j)
       for (int i = 0; i < n[0]; ++i) {
@@ -200,7 +200,14 @@ double FlowSolver::Impl::divergence_norm(double dt, double u_ref) const {
         const double src = dt > 0.0 ? q_cell[c] - vol * (eps_next[pc] - eps[pc]) / dt : 0.0;
         const double h = std::min({ax[0].width(i), ax[1].width(j), ax[2].width(k)});
         worst = std::max(worst, std::fabs(net_flux(*this, u, i, j, k) - src) * h / (vol * u_ref));
+        double r = 0.0, s2 = 0.0;
+        cell_rate(c, i, j, k, r, s2);
+        rate = std::max(rate, r);
+        speed = std::max(speed, s2);
       }
+  rate_cache = rate;
+  speed_cache = std::sqrt(speed);
+  rate_valid = true;
   return worst;
 }
 

@@ -15,7 +15,9 @@
 #include "sortsim/core/registry.hpp"
 #include "sortsim/core/vtk_output.hpp"
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -128,7 +130,9 @@ struct FlowSolver::Impl {
   std::unique_ptr<AdvectionScheme> advection;
   std::unique_ptr<ImplicitDiffusion> implicit;  // when settings.implicit_diffusion
   double cfl_target = 0.5;
-  mutable bool rate_valid = false;  // cache of max_rate() for the current velocities
+  // Cache of the cells' part of max_rate() for the current velocities (the patches' part is cheap
+  // and changes with every valve switch: it is added on each call).
+  mutable bool rate_valid = false;
   mutable double rate_cache = 0.0, speed_cache = 0.0;
   double boundary_speed = 0.0;  // m/s, largest wall/inlet velocity of the domain faces
   double diffusion_rate = 0.0;  // 1/s: explicit diffusion stability rate (0 if implicit)
@@ -162,9 +166,20 @@ struct FlowSolver::Impl {
   // projection.cpp
   void update_pressure_coefficients();
   void project(double dt, double u_ref, bool with_sources = true);
-  double divergence_norm(double dt, double u_ref) const;
+  // After a step: the largest |net flux - source| h / (V u_ref) over the cells, in one pass with the
+  // cells' part of max_rate(), which it caches.
+  double divergence_norm_and_rate(double dt, double u_ref);
   // flow_solver.cpp
   double max_rate(double* cfl_rate, double* max_speed) const;  // see stable_time_step()
+  // Cell (i, j, k) at padded index c: its rate sum_d max|u_d| / h_d and squared speed bound.
+  void cell_rate(long c, int i, int j, int k, double& rate, double& speed2) const {
+    const int ijk[3] = {i, j, k};
+    for (int d = 0; d < 3; ++d) {
+      const double v = std::max(std::fabs(u[d][c]), std::fabs(u[d][c + lay.s[d]]));
+      rate += v / ax[d].width(ijk[d]);
+      speed2 += v * v;
+    }
+  }
   double stable_dt() const;
   double next_dt() const;
   void do_step(double dt);
