@@ -123,11 +123,14 @@ void Multigrid::coarsen_coefficients(const Level& f, Level& c) {
     auto& tc = c.t[d];
     std::fill(tc.begin(), tc.end(), 0.0);
     const int e1 = (d + 1) % 3, e2 = (d + 2) % 3;
-    for (int I = 0; I <= c.n[d]; ++I) {
-      const int fi = I == c.n[d] ? f.n[d] : (c.coarsened[d] ? 2 * I : I);
-      const double ratio = face_distance(f.w[d], fi, f.periodic[d]) /
-                           face_distance(c.w[d], I, c.periodic[d]);
-      for (int B = 0; B < c.n[e2]; ++B)
+    const int faces = c.n[d] + 1, rows = c.n[e2];
+    // Each coarse face sums its own fine faces: parallel over them, the same bits.
+#pragma omp parallel for collapse(2) schedule(static) if (f.parallel)
+    for (int I = 0; I < faces; ++I)
+      for (int B = 0; B < rows; ++B) {
+        const int fi = I == c.n[d] ? f.n[d] : (c.coarsened[d] ? 2 * I : I);
+        const double ratio = face_distance(f.w[d], fi, f.periodic[d]) /
+                             face_distance(c.w[d], I, c.periodic[d]);
         for (int A = 0; A < c.n[e1]; ++A) {
           double sum = 0.0;
           const int a0 = c.coarsened[e1] ? 2 * A : A, b0 = c.coarsened[e2] ? 2 * B : B;
@@ -153,6 +156,8 @@ void Multigrid::coarsen_coefficients(const Level& f, Level& c) {
 
 void Multigrid::coarsen_shift(const Level& f, Level& c) {
   std::fill(c.shift.begin(), c.shift.end(), 0.0);
+  // The pressure operator has no shift: a sum of zeros is zero (and +0.0, as the fill).
+  if (std::all_of(f.shift.begin(), f.shift.end(), [](double v) { return v == 0.0; })) return;
   for (int k = 0; k < f.n[2]; ++k)
     for (int j = 0; j < f.n[1]; ++j)
       for (int i = 0; i < f.n[0]; ++i) {
@@ -166,8 +171,11 @@ void Multigrid::compute_diagonals() {
   for (std::size_t l = 0; l < levels_.size(); ++l) {
     Level& L = levels_[l];
     long active = 0;
-    for (int k = 0; k < L.n[2]; ++k)
-      for (int j = 0; j < L.n[1]; ++j)
+    const int nz = L.n[2], ny = L.n[1];
+    // Integer and boolean reductions: exact in any order.
+#pragma omp parallel for collapse(2) schedule(static) reduction(+ : active) reduction(|| : any_shift) if (L.parallel)
+    for (int k = 0; k < nz; ++k)
+      for (int j = 0; j < ny; ++j)
         for (int i = 0; i < L.n[0]; ++i) {
           const long c = L.idx(i, j, k);
           const double dg = L.t[0][c] + L.t[0][c + 1] + L.t[1][c] + L.t[1][c + L.s1] + L.t[2][c] +

@@ -28,9 +28,11 @@ void FlowSolver::Impl::update_pressure_coefficients() {
     const bool inlet_lo = !periodic[a] && settings.boundaries[2 * a].type == BoundaryType::Inlet;
     const bool inlet_hi = !periodic[a] && settings.boundaries[2 * a + 1].type == BoundaryType::Inlet;
     const long cs[3] = {1, n[0], static_cast<long>(n[0]) * n[1]};  // Grid::cell_index strides
-    const int nx = lay.faces(a, 0);
-    for (int k = 0; k < lay.faces(a, 2); ++k)
-      for (int j = 0; j < lay.faces(a, 1); ++j) {
+    const int nx = lay.faces(a, 0), ny = lay.faces(a, 1), nz = lay.faces(a, 2);
+    // Rows write their own faces only: parallel, the same bits.
+#pragma omp parallel for collapse(2) schedule(static) if (parallel)
+    for (int k = 0; k < nz; ++k)
+      for (int j = 0; j < ny; ++j) {
         const int row[3] = {0, j, k};
         if (a != 0 && row[a] > lim) continue;
         // Cells below and above the face along a, at i = 0 of the row (a = 0: per face below).
