@@ -66,12 +66,14 @@ air:                      # the air around the nozzle array and the flight to th
     cell_size: 0.004      # m: 33 x 48 x 26 cells; the 8 mm jets are two cells across
   convection: semi_lagrangian   # unconditionally stable: the air step follows the coupling interval
   time_step:
-    cfl: 4.0              # semi-Lagrangian: stable at any Courant number; 4 halves the cost of 2
+    cfl: 4.5              # semi-Lagrangian: stable at any Courant number; the same as jet_courant
   pressure:
-    tolerance: 1.0e-6     # largest |div u| h / U_ref after the projection. On S1 (seed 1, 4 s of feed,
-                          # predictive tracking) every one of 1,691 particles met the same fate and
-                          # decision as with the default 5e-9, at 3.98 instead of 6.57 iterations
-                          # per step (1.13x on the air); rows in the README before 2026-12-21 used 5e-9
+    tolerance: 1.0e-5     # largest |div u| h / U_ref after the projection: 1.3 mm/s of velocity error at
+                          # the jets' 127 m/s. On S1 (seed 1, 4 s of feed, predictive tracking, one
+                          # thread) every one of 1,691 particles met the same fate and decision as with
+                          # 1e-6, at 2.66 instead of 3.60 iterations per step (2026-12-22); 1e-6 had
+                          # done the same against 5e-9 (6.57 iterations). README rows before 2026-12-22
+                          # used 1e-6, before 2026-12-21 5e-9
   open_boundary_inflow: total_pressure  # air drawn in through an open face starts from rest
                           # (p = -rho u^2 / 2 there). With the static pressure held at 0 instead,
                           # a through-flow between open faces costs nothing and grew to a 3-6 m/s
@@ -87,9 +89,15 @@ air:                      # the air around the nozzle array and the flight to th
 
 coupling:
   drag_model: gidaspow    # dilute stream: Wen-Yu / Schiller-Naumann (void fraction > 0.8)
-  jet_courant: 4.0        # air steps while a jet blows: the jet crosses 4 cells per step (see cfl).
-                          # 8 (with air.time_step.cfl 8) runs the demo's air 1.57x faster but blew
-                          # 42 sand-lime bricks instead of 30 (TPR 0.927 vs 0.948, seed 7): kept at 4
+  jet_courant: 4.5        # air steps while a jet blows: the jet crosses 4.5 cells per step, i.e. 14 DEM
+                          # steps (the interval is a whole number of them: 4.0 gave 12, so 3.8 cells).
+                          # On S1 (seed 1, 4 s of feed, predictive tracking, pressure to 1e-5) 4.5 took
+                          # 30,191 air steps instead of 35,343 and scored TNR 0.983 / TPR 0.916 against
+                          # 0.985 / 0.912 (529 vs 530 of 538 bricks blown, 97 vs 102 of 1,153 sand-lime
+                          # bricks blown with them; of the 1,691 particles 88 were sorted right only at
+                          # 4.0 and 92 only at 4.5: no difference). 8 (with air.time_step.cfl 8) ran
+                          # the demo's air 1.57x faster but blew 42 sand-lime bricks instead of 30 (TPR
+                          # 0.927 vs 0.948, seed 7): not taken
 
 camera:
   resolution_px: [408, 293]  # 0.44 mm/px over 180 x 129 mm (paper: 408 px across)

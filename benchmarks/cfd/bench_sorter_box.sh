@@ -18,7 +18,7 @@ DURATION="${DURATION:-$([[ "$quick" == 1 ]] && echo 0.05 || echo 0.25)}"
 DT="${DT:-2.5e-4}"
 [[ -x "$prog" ]] || { echo "bench_sorter_box: $prog not built (make cfd_bench)" >&2; exit 1; }
 command -v jq > /dev/null || { echo "bench_sorter_box: jq missing (scripts/install-deps.sh)" >&2; exit 1; }
-for tol in 5e-9 1e-6; do
+for tol in 5e-9 1e-6 1e-5; do
   for threads in 1 2; do
     out="$(OMP_NUM_THREADS=$threads "$prog" sorterbox --duration "$DURATION" --dt "$DT" --tolerance "$tol")"
     jq -c --arg tol "$tol" '{bench: ("cfd_sorter_box_36_jets_tol" + $tol + "_t" + (.threads | tostring)), metric: "wall_s_per_simulated_s",
