@@ -278,6 +278,35 @@ TEST(CfdSolver, BoundaryPatchSetsItsFacesAndSwitches) {
   EXPECT_EQ(air.patch_index("none"), -1);
 }
 
+// The time-step limits follow a valve switch before the next step: the patch's velocity counts at
+// once (the cells' part of the rate is cached between steps, the patches' part is not).
+TEST(CfdSolver, TimeStepFollowsAPatchSwitchedBetweenSteps) {
+  Settings s;
+  s.domain_min = Vec3(0, -0.02, -0.02);
+  s.domain_max = Vec3(0.08, 0.02, 0.02);
+  s.axes = {AxisSpec{16}, AxisSpec{16}, AxisSpec{16}};
+  for (auto& b : s.boundaries) b.type = BoundaryType::Outlet;
+  s.boundaries[0].type = BoundaryType::Wall;
+  s.convection = "tvd_van_leer";  // a finite Courant limit
+  FlowSolver air(s);
+  InletPatchSpec p;
+  p.name = "jet";
+  p.centre = Vec3(0, 0, 0);
+  p.direction = Vec3::UnitX();
+  p.diameter = 0.012;
+  const int id = air.add_inlet_patch(p);
+  air.set_patch_velocity(id, 0.0);
+  air.step(1e-4);
+  const double calm = air.stable_time_step();
+  air.set_patch_velocity(id, 50.0);
+  const double blowing = air.stable_time_step();
+  EXPECT_LT(blowing, calm);
+  air.set_patch_velocity(id, 100.0);
+  EXPECT_LT(air.stable_time_step(), blowing);
+  air.set_patch_velocity(id, 0.0);
+  EXPECT_DOUBLE_EQ(air.stable_time_step(), calm);
+}
+
 TEST(CfdSolver, SolidsFromTheMachineGeometry) {
   FlowSolver air(box_settings("tvd_van_leer"), box_parts());
   const auto& g = air.grid();
