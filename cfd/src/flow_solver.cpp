@@ -123,24 +123,7 @@ FlowSolver::Impl::Impl(const Settings& s, const std::vector<geometry::Part>& par
 // Largest rate of the explicit operators: sum_d |u_d| / h_d over cells (and inlet patches), and the
 // diagonal of the explicit diffusion operator nu * (sum of stencil coefficients incl. wall links).
 double FlowSolver::Impl::max_rate(double* cfl_rate, double* max_speed) const {
-  if (!rate_valid) {
-    const auto& n = lay.n;
-    double rate = 0.0, speed = 0.0;
-#pragma omp parallel for collapse(2) schedule(static) reduction(max : rate, speed) if (parallel)
-    for (int k = 0; k < n[2]; ++k)
-      for (int j = 0; j < n[1]; ++j)
-        for (int i = 0; i < n[0]; ++i) {
-          const long c = lay.idx(i, j, k);
-          if (!fluid[c]) continue;
-          double r = 0.0, s2 = 0.0;
-          cell_rate(c, i, j, k, r, s2);
-          rate = std::max(rate, r);
-          speed = std::max(speed, s2);
-        }
-    rate_cache = rate;
-    speed_cache = std::sqrt(speed);
-    rate_valid = true;
-  }
+  if (!rate_valid) scan_cells(false, 0.0, 1.0);
   // Boundary patches set their face velocity at the start of the next step: count it now. Volume
   // patches act through an implicit source whose effect shows in the face velocities above.
   double rate = rate_cache;
@@ -238,7 +221,7 @@ void FlowSolver::Impl::do_step(double dt) {
   project(dt, u_ref);
   stats.seconds_pressure = wall_seconds_since(t_pressure);
   fill_ghosts(u);
-  stats.divergence = divergence_norm_and_rate(dt, u_ref);
+  stats.divergence = scan_cells(true, dt, u_ref);
   eps = eps_next;
   time += dt;
   ++step_count;

@@ -188,7 +188,7 @@ void FlowSolver::Impl::project(double dt, double u_ref, bool with_sources) {
   }
 }
 
-double FlowSolver::Impl::divergence_norm_and_rate(double dt, double u_ref) {
+double FlowSolver::Impl::scan_cells(bool divergence, double dt, double u_ref) const {
   const auto& n = lay.n;
   double worst = 0.0, rate = 0.0, speed = 0.0;
 #pragma omp parallel for collapse(2) schedule(static) reduction(max : worst, rate, speed) if (parallel)
@@ -197,11 +197,13 @@ double FlowSolver::Impl::divergence_norm_and_rate(double dt, double u_ref) {
       for (int i = 0; i < n[0]; ++i) {
         const long c = lay.idx(i, j, k);
         if (!fluid[c]) continue;
-        const int pc = grid.cell_index(i, j, k);
-        const double vol = ax[0].width(i) * ax[1].width(j) * ax[2].width(k);
-        const double src = dt > 0.0 ? q_cell[c] - vol * (eps_next[pc] - eps[pc]) / dt : 0.0;
-        const double h = std::min({ax[0].width(i), ax[1].width(j), ax[2].width(k)});
-        worst = std::max(worst, std::fabs(net_flux(*this, u, i, j, k) - src) * h / (vol * u_ref));
+        if (divergence) {
+          const int pc = grid.cell_index(i, j, k);
+          const double vol = ax[0].width(i) * ax[1].width(j) * ax[2].width(k);
+          const double src = dt > 0.0 ? q_cell[c] - vol * (eps_next[pc] - eps[pc]) / dt : 0.0;
+          const double h = std::min({ax[0].width(i), ax[1].width(j), ax[2].width(k)});
+          worst = std::max(worst, std::fabs(net_flux(*this, u, i, j, k) - src) * h / (vol * u_ref));
+        }
         double r = 0.0, s2 = 0.0;
         cell_rate(c, i, j, k, r, s2);
         rate = std::max(rate, r);

@@ -166,9 +166,9 @@ struct FlowSolver::Impl {
   // projection.cpp
   void update_pressure_coefficients();
   void project(double dt, double u_ref, bool with_sources = true);
-  // After a step: the largest |net flux - source| h / (V u_ref) over the cells, in one pass with the
-  // cells' part of max_rate(), which it caches.
-  double divergence_norm_and_rate(double dt, double u_ref);
+  // One pass over the cells: the cells' part of max_rate() into its cache and, with `divergence`
+  // (after a step), the returned largest |net flux - source| h / (V u_ref); 0 without.
+  double scan_cells(bool divergence, double dt, double u_ref) const;
   // flow_solver.cpp
   double max_rate(double* cfl_rate, double* max_speed) const;  // see stable_time_step()
   // Cell (i, j, k) at padded index c: its rate sum_d max|u_d| / h_d and squared speed bound.

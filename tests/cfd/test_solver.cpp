@@ -252,13 +252,21 @@ TEST(CfdSolver, VolumePatchDeliversItsFlowAndMomentum) {
   EXPECT_LT(air.last_step().divergence, 1e-8);
 }
 
-TEST(CfdSolver, BoundaryPatchSetsItsFacesAndSwitches) {
+namespace {
+// An 8 x 4 x 4 cm box of open faces with a wall at x = 0, where a jet patch can sit.
+Settings patch_box_settings() {
   Settings s;
   s.domain_min = Vec3(0, -0.02, -0.02);
   s.domain_max = Vec3(0.08, 0.02, 0.02);
   s.axes = {AxisSpec{16}, AxisSpec{16}, AxisSpec{16}};
   for (auto& b : s.boundaries) b.type = BoundaryType::Outlet;
   s.boundaries[0].type = BoundaryType::Wall;
+  return s;
+}
+}  // namespace
+
+TEST(CfdSolver, BoundaryPatchSetsItsFacesAndSwitches) {
+  Settings s = patch_box_settings();
   FlowSolver air(s);
   InletPatchSpec p;
   p.name = "jet";
@@ -281,12 +289,7 @@ TEST(CfdSolver, BoundaryPatchSetsItsFacesAndSwitches) {
 // The time-step limits follow a valve switch before the next step: the patch's velocity counts at
 // once (the cells' part of the rate is cached between steps, the patches' part is not).
 TEST(CfdSolver, TimeStepFollowsAPatchSwitchedBetweenSteps) {
-  Settings s;
-  s.domain_min = Vec3(0, -0.02, -0.02);
-  s.domain_max = Vec3(0.08, 0.02, 0.02);
-  s.axes = {AxisSpec{16}, AxisSpec{16}, AxisSpec{16}};
-  for (auto& b : s.boundaries) b.type = BoundaryType::Outlet;
-  s.boundaries[0].type = BoundaryType::Wall;
+  Settings s = patch_box_settings();
   s.convection = "tvd_van_leer";  // a finite Courant limit
   FlowSolver air(s);
   InletPatchSpec p;
