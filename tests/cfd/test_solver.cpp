@@ -263,17 +263,22 @@ Settings patch_box_settings() {
   s.boundaries[0].type = BoundaryType::Wall;
   return s;
 }
-}  // namespace
 
-TEST(CfdSolver, BoundaryPatchSetsItsFacesAndSwitches) {
-  Settings s = patch_box_settings();
-  FlowSolver air(s);
+// A 12 mm jet through that wall along +x.
+InletPatchSpec wall_jet() {
   InletPatchSpec p;
   p.name = "jet";
   p.centre = Vec3(0, 0, 0);
   p.direction = Vec3::UnitX();
   p.diameter = 0.012;
-  const int id = air.add_inlet_patch(p);
+  return p;
+}
+}  // namespace
+
+TEST(CfdSolver, BoundaryPatchSetsItsFacesAndSwitches) {
+  Settings s = patch_box_settings();
+  FlowSolver air(s);
+  const int id = air.add_inlet_patch(wall_jet());
   EXPECT_EQ(air.patch(id).kind, PatchKind::Boundary);
   EXPECT_GT(air.patch(id).discrete_area, 0.0);
   air.set_patch_velocity(id, 5.0);
@@ -292,12 +297,7 @@ TEST(CfdSolver, TimeStepFollowsAPatchSwitchedBetweenSteps) {
   Settings s = patch_box_settings();
   s.convection = "tvd_van_leer";  // a finite Courant limit
   FlowSolver air(s);
-  InletPatchSpec p;
-  p.name = "jet";
-  p.centre = Vec3(0, 0, 0);
-  p.direction = Vec3::UnitX();
-  p.diameter = 0.012;
-  const int id = air.add_inlet_patch(p);
+  const int id = air.add_inlet_patch(wall_jet());
   air.set_patch_velocity(id, 0.0);
   air.step(1e-4);
   const double calm = air.stable_time_step();
