@@ -119,7 +119,9 @@ void FlowSolver::Impl::update_patches() {
     if (pd.info.kind == PatchKind::Boundary) {
       for (std::size_t m = 0; m < pd.boundary_faces.size(); ++m) {
         const auto [a, f] = pd.boundary_faces[m];
-        u[a][f] = ustar[a][f] = U * pd.boundary_value[m];
+        const double value = U * pd.boundary_value[m];
+        if (u[a][f] != value) rate_valid = false;  // the cells beside it see the new face velocity
+        u[a][f] = ustar[a][f] = value;
       }
       continue;
     }
