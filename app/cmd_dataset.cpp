@@ -5,6 +5,7 @@
 
 #include "sortsim/core/config.hpp"
 #include "sortsim/core/progress.hpp"
+#include "sortsim/dem/settings.hpp"
 #include "sortsim/gridsort/dataset.hpp"
 #include "sortsim/gridsort/deployment.hpp"
 #include "sortsim/sorter/camera_stream.hpp"
@@ -74,6 +75,8 @@ void from_scenario(const Options& o) {
   // run's own readers see the scenario untouched.
   config::Scenario copy = scenario;
   const sorter::MachineSpec machine = sorter::read_machine(copy.root());
+  config::Scenario copy2 = scenario;
+  const double mass_flow = dem::read_settings(copy2.root()).feeder.mass_flow;
   std::unique_ptr<gridsort::DatasetWriter> writer;
   std::unique_ptr<gridsort::TargetMaker> maker;
   bool started = o.keep_empty_start;
@@ -88,6 +91,7 @@ void from_scenario(const Options& o) {
         i.image = cam.image;
         i.frame_interval = cam.frame_interval;
         i.belt_speed = machine.belt.speed;
+        i.mass_flow = mass_flow;
         i.nozzle_line_x = machine.nozzles.x;
         i.class_names = cam.class_names;
         i.class_eject = cam.class_eject;

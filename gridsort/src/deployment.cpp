@@ -103,6 +103,32 @@ std::string ms(double s) {
 bool close(double a, double b, double rel) { return std::abs(a - b) <= rel * std::max(std::abs(a), std::abs(b)); }
 }  // namespace
 
+std::string kinematics_mismatch(const ModelGeometry& t, double belt_speed, double mass_flow) {
+  std::string d;
+  char b[256];
+  if (t.belt_speed > 0.0 && belt_speed > 0.0 && !close(t.belt_speed, belt_speed, 0.02)) {
+    const double horizon = t.horizon_frames * t.frame_interval;
+    const double off = (belt_speed - t.belt_speed) * horizon;
+    std::snprintf(b, sizeof b,
+                  "\n  belt speed: trained %.4g m/s, this scenario %.4g m/s (%+.1f %%): the %d-frame "
+                  "forecast lands %.3g mm %s along the belt, %.3g ms %s at the nozzle line",
+                  t.belt_speed, belt_speed, 100.0 * (belt_speed / t.belt_speed - 1.0), t.horizon_frames,
+                  1e3 * std::abs(off), off > 0 ? "short" : "long", 1e3 * std::abs(off) / belt_speed,
+                  off > 0 ? "late" : "early");
+    d += b;
+  }
+  if (t.mass_flow > 0.0 && mass_flow > 0.0 &&
+      (mass_flow > 1.25 * t.mass_flow || mass_flow < t.mass_flow / 1.25)) {
+    std::snprintf(b, sizeof b,
+                  "\n  mass flow: trained %.4g g/s, this scenario %.4g g/s (%.2gx): particles touch "
+                  "and hide one another %s often than in training",
+                  1e3 * t.mass_flow, 1e3 * mass_flow, mass_flow / t.mass_flow,
+                  mass_flow > t.mass_flow ? "more" : "less");
+    d += b;
+  }
+  return d;
+}
+
 std::string camera_mismatch(const ModelGeometry& t, const ImageGeometry& live,
                             double frame_interval, const std::vector<std::string>& class_names) {
   std::string d;

@@ -43,10 +43,12 @@ class GridsortAlgorithm : public sorter::SortingAlgorithm {
              "'" + path + "', which differs in:" + mismatch +
                  "\n  (train one on this camera: sortsim dataset + sortsim train)");
     const double v_belt = ctx.machine->belt_speed();
-    if (t.belt_speed > 0 && std::abs(t.belt_speed - v_belt) > 0.02 * v_belt)
-      warn("gridsort: the model was trained at a belt speed of " +
-           config::format_double(t.belt_speed) + " m/s, this scenario runs at " +
-           config::format_double(v_belt) + " m/s: its forecast horizon no longer matches");
+    if (const std::string k = kinematics_mismatch(t, v_belt, ctx.mass_flow); !k.empty())
+      warn("gridsort: '" + path + "' was trained on another feed than this scenario's:" + k +
+           "\n  (train on this feed, or on several: sortsim dataset + sortsim train)");
+    if (t.mass_flow <= 0.0)
+      info("gridsort: the model does not record the mass flow it was trained at (made before "
+           "2026-12-23); the load is not checked");
     // Paper, Sec. 5.1: the live view is cut to the trained input part and shifted so that the
     // virtual nozzle line of training coincides with the real one.
     try {

@@ -94,6 +94,7 @@ json to_json(const DatasetInfo& i) {
   j["image"] = to_json(i.image);
   j["frame_interval_s"] = i.frame_interval;
   j["belt_speed_m_per_s"] = i.belt_speed;
+  j["mass_flow_kg_per_s"] = i.mass_flow;
   j["nozzle_line_x_m"] = i.nozzle_line_x;
   j["class_names"] = i.class_names;
   j["class_eject"] = i.class_eject;
@@ -126,6 +127,7 @@ DatasetInfo dataset_info_from_json(const json& j, const std::string& what) {
     i.image = image_geometry_from_json(field(j, "image", what));
     i.frame_interval = get<double>(j, "frame_interval_s", what);
     i.belt_speed = get<double>(j, "belt_speed_m_per_s", what);
+    i.mass_flow = j.value("mass_flow_kg_per_s", 0.0);  // absent in data sets before 2026-12-23
     i.nozzle_line_x = get<double>(j, "nozzle_line_x_m", what);
     i.class_names = get<std::vector<std::string>>(j, "class_names", what);
     i.class_eject = get<std::vector<bool>>(j, "class_eject", what);
@@ -201,6 +203,7 @@ json to_json(const ModelInfo& m) {
               {"horizon_frames", g.horizon_frames},
               {"frame_interval_s", g.frame_interval},
               {"belt_speed_m_per_s", g.belt_speed},
+              {"mass_flow_kg_per_s", g.mass_flow},
               {"class_names", g.class_names},
               {"class_eject", g.class_eject},
               {"standardisation", to_json(g.standardisation)},
@@ -231,6 +234,7 @@ ModelInfo model_info_from_json(const json& j, const std::string& what) {
   m.geometry.horizon_frames = get<int>(g, "horizon_frames", what);
   m.geometry.frame_interval = get<double>(g, "frame_interval_s", what);
   m.geometry.belt_speed = get<double>(g, "belt_speed_m_per_s", what);
+  m.geometry.mass_flow = g.value("mass_flow_kg_per_s", 0.0);  // absent in models before 2026-12-23
   m.geometry.class_names = get<std::vector<std::string>>(g, "class_names", what);
   m.geometry.class_eject = get<std::vector<bool>>(g, "class_eject", what);
   m.geometry.standardisation = standardisation_from_json(field(g, "standardisation", what));

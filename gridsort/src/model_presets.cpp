@@ -222,6 +222,7 @@ ModelGeometry model_geometry(const DatasetInfo& d) {
   g.horizon_frames = d.horizon_frames;
   g.frame_interval = d.frame_interval;
   g.belt_speed = d.belt_speed;
+  g.mass_flow = d.mass_flow;
   g.class_names = d.class_names;
   g.class_eject = d.class_eject;
   g.standardisation = d.standardisation;

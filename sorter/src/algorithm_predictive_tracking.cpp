@@ -81,10 +81,7 @@ class PredictiveTracking final : public SortingAlgorithm {
         Track copy = t;
         predict(copy, frame.time, out);
       }
-    const auto t2 = std::chrono::steady_clock::now();
     detection_seconds_ += std::chrono::duration<double>(t1 - t0).count();
-    frame_seconds_ += std::chrono::duration<double>(t2 - t0).count();
-    frame_seconds_max_ = std::max(frame_seconds_max_, std::chrono::duration<double>(t2 - t0).count());
     activations_ += static_cast<long long>(out.size());
     return out;
   }
@@ -105,8 +102,6 @@ class PredictiveTracking final : public SortingAlgorithm {
             {"assignment_ms_mean", 1e3 * tm.assignment_seconds_total / timed},
             {"assignment_ms_max", 1e3 * tm.assignment_seconds_max},
             {"detection_ms_mean", 1e3 * detection_seconds_ / timed},
-            {"frame_ms_mean", 1e3 * frame_seconds_ / timed},
-            {"frame_ms_max", 1e3 * frame_seconds_max_},
             {"blobs_split", double(detector_.blobs_split())},
             {"predictions", double(predictions_)},
             {"reject_predictions", double(reject_predictions_)},
@@ -153,7 +148,7 @@ class PredictiveTracking final : public SortingAlgorithm {
   std::vector<int> nozzles_;
   long long predictions_ = 0, reject_predictions_ = 0, activations_ = 0;
   // Wall-clock timings of this process (not checkpointed).
-  double detection_seconds_ = 0.0, frame_seconds_ = 0.0, frame_seconds_max_ = 0.0;
+  double detection_seconds_ = 0.0;
 };
 
 const bool registered = AlgorithmRegistry::add(

@@ -11,6 +11,7 @@
 #include "sortsim/dem/output.hpp"
 #include "sortsim/render/scene_camera.hpp"
 #include "sortsim/render/writers.hpp"
+#include "sortsim/sorter/algorithm_loop.hpp"
 #include "sortsim/sorter/scenario_settings.hpp"
 
 #include <opencv2/imgcodecs.hpp>
@@ -32,7 +33,8 @@ namespace {
 // "SORTSIM" and the format's digit, bumped when the layout changes, so that an older checkpoint is
 // refused by its format rather than misread.
 constexpr std::uint64_t kCheckpointMagicStem = 0x534F525453494D00ull;  // "SORTSIM\0"
-constexpr int kCheckpointFormat = 4;  // 3: before the air's pressure history; 2: before the wall times
+constexpr int kCheckpointFormat = 5;  // 4: before the algorithm's latency queue and frame times;
+                                      // 3: before the air's pressure history; 2: before the wall times
 constexpr std::uint64_t kCheckpointMagic = kCheckpointMagicStem + '0' + kCheckpointFormat;
 
 std::string default_out_dir(const std::string& name) {
@@ -60,11 +62,13 @@ class Run {
  public:
   // Reads and checks everything and builds the simulation; writes nothing.
   explicit Run(config::Scenario& scenario)
-      : settings_(read_scenario_settings(scenario)), sim_(settings_, timers_), recorder_(sim_) {
+      : settings_(read_scenario_settings(scenario)), sim_(settings_, timers_), recorder_(sim_),
+        algorithm_loop_(settings_.algorithm_latency, sim_.frame_interval()) {
     AlgorithmContext ctx;
     ctx.machine = &sim_.machine();
     ctx.image = sim_.image();
     ctx.frame_interval = sim_.frame_interval();
+    ctx.mass_flow = settings_.dem.feeder.mass_flow;
     ctx.scenario_dir = fs::path(scenario.file()).parent_path().string();
     ctx.class_eject = settings_.class_eject;
     ctx.class_names = settings_.class_names;
@@ -123,6 +127,7 @@ class Run {
       throw std::runtime_error("'" + path + "' is not a checkpoint of this sortsim version (or not a checkpoint at all)");
     sim_.load_state(in);
     algorithm_->load_state(in);
+    algorithm_loop_.load_state(in);
     recorder_.load_state(in);
     vtk_.load_state(in);
     jets_vtk_.load_entries(in);
@@ -146,6 +151,7 @@ class Run {
     out.write(kCheckpointMagic);
     sim_.save_state(out);
     algorithm_->save_state(out);
+    algorithm_loop_.save_state(out);
     recorder_.save_state(out);
     vtk_.save_state(out);
     jets_vtk_.save_entries(out);
@@ -232,6 +238,7 @@ class Run {
     {
       ScopedTimer t(timers_, "sorter");
       recorder_.sample(sim_);
+      if (algorithm_loop_.latency() > 0.0) deliver_commands();
     }
     if (scene_camera_ && sim_.sample_index() % settings_.render.scene.frame_every == 0) {
       ScopedTimer t(timers_, "render");
@@ -252,7 +259,13 @@ class Run {
       sim_.truth(truth_);
       f.truth = &truth_;
     }
-    for (const Activation& a : algorithm_->on_frame(f)) {
+    algorithm_loop_.process(*algorithm_, f);
+    if (algorithm_loop_.latency() == 0.0) deliver_commands();
+  }
+
+  // The commands whose latency has passed go to the nozzle controller now.
+  void deliver_commands() {
+    for (const Activation& a : algorithm_loop_.due(sim_.time())) {
       const auto status = sim_.controller().command({a.nozzle, a.start_time, a.duration}, sim_.time());
       recorder_.command(sim_.time(), a, status);
     }
@@ -332,6 +345,7 @@ class Run {
     }
     nlohmann::ordered_json stats = nlohmann::ordered_json::object();
     for (const auto& [k, v] : algorithm_->statistics()) stats[k] = v;
+    for (const auto& [k, v] : algorithm_loop_.statistics()) stats[k] = v;
     j["algorithm_statistics"] = stats;
     const std::string text = j.dump(2);
     io::write_file_atomic(out_ + "/results.json", text + "\n");
@@ -347,6 +361,7 @@ class Run {
   Simulation sim_;
   RunRecorder recorder_;
   std::unique_ptr<SortingAlgorithm> algorithm_;
+  AlgorithmLoop algorithm_loop_;
   dem::VtkSeries vtk_;
   vtk::Series jets_vtk_, scene_vtk_;
   std::unique_ptr<render::CameraOutput> camera_out_;

@@ -73,12 +73,23 @@ void read_classes(config::Section root, ScenarioSettings& s) {
   }
 }
 
-std::string read_algorithm_choice(config::Section root) {
+std::string read_algorithm_choice(config::Section root, double* latency = nullptr) {
   auto alg = root.section("algorithm", "The sorting algorithm in the loop and its settings.");
   const std::string name = alg.choice(
       "name", "predictive_tracking", AlgorithmRegistry::names(),
       {"", "Sorting algorithm (`sortsim run --algorithm` overrides it). Its own keys are under "
            "algorithm.<name>."});
+  // Simulated, not measured: a run stays deterministic whatever the host's speed. 0 is the
+  // paper's set-up (its GPU returns the commands before the particle reaches the nozzles).
+  const double lat = alg.get(
+      "latency", 0.0,
+      {"s", "Processing latency of the algorithm, any algorithm: the commands made from a frame reach "
+            "the valves this long after the frame (at the next camera sample). A command whose "
+            "opening falls before then starts late or, if it should already have ended, is counted "
+            "late. Fixed, so that runs stay deterministic; the measured wall time per frame is in "
+            "results.json (algorithm_statistics.frame_ms_mean, frame_ms_p99, late_frames).",
+       config::Range::between(0.0, 1.0)});
+  if (latency) *latency = lat;
   if (alg.documenting()) {
     for (const auto& n : AlgorithmRegistry::names()) {
       const auto& e = AlgorithmRegistry::get(n);
@@ -115,7 +126,7 @@ ScenarioSettings read_scenario_settings(config::Scenario& scenario) {
   if (root.has("air")) s.air = cfd::read_settings(root);
   s.coupling = coupling::read_settings(root);
   read_classes(root, s);
-  s.algorithm = read_algorithm_choice(root);
+  s.algorithm = read_algorithm_choice(root, &s.algorithm_latency);
   return s;
 }
 

@@ -267,3 +267,26 @@ TEST(GridsortKeepLikelyEjects, ResetsUnlikelyEjectPixelsOnly) {
   keep_likely_ejects(map, prob, {1}, 0.0, out);
   EXPECT_EQ(cv::countNonZero(out != map), 0);
 }
+
+// A model trained at 1.1 m/s and 100 g/s: another belt speed is named with how far and how late the
+// forecast lands (P = 10 frames of 5 ms: 0.2 m/s more is 10 mm, 7.7 ms at 1.3 m/s), another load
+// beyond a factor 1.25 with the factor; within the tolerances, and for unknown values, nothing.
+TEST(GridsortAlgorithm, AnotherFeedIsNamedWithHowMuchItDiffers) {
+  ModelGeometry t;
+  t.horizon_frames = 10;
+  t.frame_interval = 0.005;
+  t.belt_speed = 1.1;
+  t.mass_flow = 0.1;
+  EXPECT_EQ(kinematics_mismatch(t, 1.1, 0.1), "");
+  EXPECT_EQ(kinematics_mismatch(t, 1.11, 0.12), "") << "within 2 % and a factor 1.25";
+  const std::string fast = kinematics_mismatch(t, 1.3, 0.1);
+  EXPECT_NE(fast.find("belt speed: trained 1.1 m/s, this scenario 1.3 m/s (+18.2 %)"), std::string::npos) << fast;
+  EXPECT_NE(fast.find("10 mm short"), std::string::npos) << fast;
+  EXPECT_NE(fast.find("7.69 ms late"), std::string::npos) << fast;
+  EXPECT_EQ(fast.find("mass flow"), std::string::npos) << fast;
+  const std::string loaded = kinematics_mismatch(t, 1.1, 0.5);
+  EXPECT_NE(loaded.find("mass flow: trained 100 g/s, this scenario 500 g/s (5x)"), std::string::npos) << loaded;
+  EXPECT_EQ(loaded.find("belt speed"), std::string::npos) << loaded;
+  t.mass_flow = 0.0;  // a model that does not record it
+  EXPECT_EQ(kinematics_mismatch(t, 1.1, 0.5), "");
+}

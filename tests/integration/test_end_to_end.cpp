@@ -72,6 +72,14 @@ TEST_F(IntegrationEndToEnd, SortsAndAKilledRunResumesExactly) {
   EXPECT_GE(r["tnr"].get<double>(), 0.8) << r.dump();
   EXPECT_GE(r["tpr"].get<double>(), 0.8) << r.dump();
   EXPECT_GT(r["activations"]["executed"].get<long>(), 0);
+  // Every algorithm's frames are timed by the loop: mean, 99th percentile, frames over the budget.
+  const auto& as = r["algorithm_statistics"];
+  for (const char* k : {"frame_ms_mean", "frame_ms_p99", "frame_ms_max", "late_frames", "latency_ms"})
+    EXPECT_TRUE(as.contains(k)) << k << " missing in " << as.dump();
+  EXPECT_GT(as["frame_ms_mean"].get<double>(), 0.0);
+  EXPECT_LE(as["frame_ms_p99"].get<double>(), as["frame_ms_max"].get<double>());
+  EXPECT_LE(as["late_frames"].get<double>(), r["frames"].get<double>());
+  EXPECT_EQ(as["latency_ms"].get<double>(), 0.0);
   // The air ran and the jets carried the nozzles' thrust.
   ASSERT_TRUE(r.contains("air"));
   EXPECT_GT(r["air"]["coupling_intervals"].get<long>(), 0);
@@ -202,8 +210,9 @@ namespace {
 
 // A checkpoint of format 2 (before the wall times were kept in it) is refused by name, not misread.
 TEST(IntegrationResume, CheckpointOfAnOlderFormatIsRefusedWithItsVersion) {
-  // 2: before the wall times were kept; 3: before the air's pressure history.
-  for (const int format : {2, 3}) {
+  // 2: before the wall times were kept; 3: before the air's pressure history; 4: before the
+  // algorithm loop's held commands.
+  for (const int format : {2, 3, 4}) {
     const fs::path dir = scratch("old_format_" + std::to_string(format));
     fs::create_directories(dir / "checkpoint");
     fs::copy_file(kSource + "/scenarios/s1.yaml", dir / "scenario.resolved.yaml");
@@ -219,6 +228,35 @@ TEST(IntegrationResume, CheckpointOfAnOlderFormatIsRefusedWithItsVersion) {
     EXPECT_NE(read(log).find("format " + std::to_string(format)), std::string::npos) << read(log);
     EXPECT_FALSE(fs::exists(dir / "results.json"));
   }
+}
+
+}  // namespace
+
+namespace {
+
+// algorithm.latency: every command reaches the controller exactly that long after the frame it was
+// made from (frames every 5 ms, so its issue time minus the latency lies on the frame grid), and
+// the run reports the latency it ran with.
+TEST(IntegrationLatency, CommandsReachTheValvesTheLatencyAfterTheirFrame) {
+  const fs::path out = scratch("latency");
+  const std::string log = out.string() + ".log";
+  const std::string cmd = "OMP_NUM_THREADS=2 " + kProgram + " -q" + kArgs +
+                          " --set algorithm.latency=0.0125 --set output.checkpoint_interval=0 --out " +
+                          out.string() + " > " + log + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << read(log);
+  const auto r = nlohmann::json::parse(read((out / "results.json").string()));
+  EXPECT_EQ(r["algorithm_statistics"]["latency_ms"].get<double>(), 12.5);
+  std::istringstream csv(read((out / "activations.csv").string()));
+  std::string line;
+  std::getline(csv, line);
+  int commands = 0;
+  while (std::getline(csv, line)) {
+    const double issued = std::stod(line.substr(0, line.find(',')));
+    const double frames = (issued - 0.0125) / 0.005;
+    EXPECT_NEAR(frames, std::round(frames), 1e-6) << line;
+    ++commands;
+  }
+  EXPECT_GT(commands, 10);
 }
 
 }  // namespace

@@ -53,6 +53,7 @@ struct DatasetInfo {
   ImageGeometry image;  // the full camera image (metres unknown for --from-images: 0)
   double frame_interval = 0.0;  // s between stored frames (0: unknown)
   double belt_speed = 0.0;      // m/s (0: unknown)
+  double mass_flow = 0.0;       // kg/s of the feed, all classes (0: unknown)
   double nozzle_line_x = 0.0;   // m, the machine's x_N (information only)
   std::vector<std::string> class_names;  // class index order; map value = 1 + index
   std::vector<bool> class_eject;

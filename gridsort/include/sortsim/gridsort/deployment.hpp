@@ -45,6 +45,14 @@ std::string models_dir();
 std::string camera_mismatch(const ModelGeometry& trained, const ImageGeometry& live,
                             double frame_interval, const std::vector<std::string>& class_names);
 
+// Empty when the feed a model runs on moves and loads as the one it was trained on; else what
+// differs and by how much, one item per line. Belt speed: beyond 2 % the network's P-frame forecast
+// carries each particle as far as it moved in training, so it lands off by (v - v_trained) P dt
+// along the belt, which the item gives in mm and as time at the nozzle line. Mass flow: beyond a
+// factor 1.25 either way (the forecast was learned at another density of touching particles).
+// A recorded value of 0 (unknown, older models) is not compared.
+std::string kinematics_mismatch(const ModelGeometry& trained, double belt_speed, double mass_flow);
+
 // The forecast's geometry in the loop: H_out x W_out over the trained target part, with the nozzle
 // row moved by the deployment shift (paper, Sec. 5.1: the virtual nozzle line coincides with x_N).
 ForecastGeometry forecast_geometry(const ModelGeometry& trained, const DeploymentRows& rows,

@@ -73,6 +73,7 @@ struct ModelGeometry {
   int horizon_frames = 10;  // P
   double frame_interval = 0.0;  // s
   double belt_speed = 0.0;      // m/s
+  double mass_flow = 0.0;       // kg/s of the training feed (0: unknown, models before 2026-12-23)
   std::vector<std::string> class_names;
   std::vector<bool> class_eject;
   Standardisation standardisation;

@@ -53,6 +53,7 @@ struct AlgorithmContext {
   const Machine* machine = nullptr;
   ImageGeometry image;
   double frame_interval = 0.0;  // s between the frames it is given
+  double mass_flow = 0.0;       // kg/s of the feed (all classes)
   std::string scenario_dir;     // folder of the scenario file (relative model paths resolve here)
   std::vector<bool> class_eject;  // per particle class: to be ejected
   std::vector<std::string> class_names;
