@@ -159,17 +159,28 @@ std::string svg_line_plot(const LinePlot& plot) {
   axes(s, f, plot.title, plot.x_label, plot.y_label, plot.x_tick_labels);
   double ly = f.top + 6;
   for (const auto& se : plot.series) {
+    const std::string dash = !se.dash.empty() ? se.dash : (se.dashed ? "6,4" : "");
+    const std::string dash_attr = dash.empty() ? "" : " stroke-dasharray=\"" + dash + "\"";
+    if (se.band && se.lo.size() == se.x.size() && se.hi.size() == se.x.size()) {
+      std::ostringstream poly;
+      for (size_t i = 0; i < se.x.size(); ++i)
+        if (std::isfinite(se.x[i]) && std::isfinite(se.hi[i])) poly << f1(f.px(se.x[i])) << "," << f1(f.py(se.hi[i])) << " ";
+      for (size_t i = se.x.size(); i-- > 0;)
+        if (std::isfinite(se.x[i]) && std::isfinite(se.lo[i])) poly << f1(f.px(se.x[i])) << "," << f1(f.py(se.lo[i])) << " ";
+      s << "<polygon class=\"band\" fill=\"" << se.colour << "\" fill-opacity=\"0.12\" stroke=\"none\" points=\""
+        << poly.str() << "\"/>\n";
+    }
     std::ostringstream pts;
     for (size_t i = 0; i < se.x.size(); ++i)
       if (std::isfinite(se.x[i]) && std::isfinite(se.y[i]))
         pts << f1(f.px(se.x[i])) << "," << f1(f.py(se.y[i])) << " ";
     s << "<g class=\"series\"><polyline fill=\"none\" stroke=\"" << se.colour
-      << "\" stroke-width=\"2\"" << (se.dashed ? " stroke-dasharray=\"6,4\"" : "") << " points=\""
-      << pts.str() << "\"/>\n";
+      << "\" stroke-width=\"2\"" << dash_attr << " points=\"" << pts.str() << "\"/>\n";
     for (size_t i = 0; i < se.x.size(); ++i) {
       if (!std::isfinite(se.x[i]) || !std::isfinite(se.y[i])) continue;
       const double x = f.px(se.x[i]);
-      if (i < se.lo.size() && i < se.hi.size() && std::isfinite(se.lo[i]) && std::isfinite(se.hi[i])) {
+      if (!se.markers) continue;
+      if (!se.band && i < se.lo.size() && i < se.hi.size() && std::isfinite(se.lo[i]) && std::isfinite(se.hi[i])) {
         const double a = f.py(se.lo[i]), b = f.py(se.hi[i]);
         s << "<path d=\"M" << f1(x) << "," << f1(a) << "V" << f1(b) << "M" << f1(x - 4) << ","
           << f1(a) << "H" << f1(x + 4) << "M" << f1(x - 4) << "," << f1(b) << "H" << f1(x + 4)
@@ -184,8 +195,7 @@ std::string svg_line_plot(const LinePlot& plot) {
     s << "</g>\n";
     const double lx = f.w - f.right + 12;
     s << "<line x1=\"" << f1(lx) << "\" x2=\"" << f1(lx + 20) << "\" y1=\"" << f1(ly) << "\" y2=\""
-      << f1(ly) << "\" stroke=\"" << se.colour << "\" stroke-width=\"2\""
-      << (se.dashed ? " stroke-dasharray=\"6,4\"" : "") << "/><text x=\"" << f1(lx + 26) << "\" y=\""
+      << f1(ly) << "\" stroke=\"" << se.colour << "\" stroke-width=\"2\"" << dash_attr << "/><text x=\"" << f1(lx + 26) << "\" y=\""
       << f1(ly + 4) << "\" class=\"legend\">" << html_escape(se.name) << "</text>\n";
     ly += 18;
   }

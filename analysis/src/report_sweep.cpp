@@ -226,6 +226,7 @@ SweepPlan sweep_plan_from_json(const std::string& text, const std::string& file)
 SweepResult gather_sweep(const std::string& dir, const SweepPlan& plan) {
   SweepResult res;
   res.plan = plan;
+  int steady_cases = 0, whole_cases = 0;
   std::map<std::pair<std::vector<std::string>, std::string>, size_t> row_of;
   for (const auto& c : plan.cases) {
     auto key = std::make_pair(c.point, c.algorithm);
@@ -248,13 +249,34 @@ SweepResult gather_sweep(const std::string& dir, const SweepPlan& plan) {
     }
     try {
       const RunData d = load_run({"", c.algorithm, c.seed, run.string()});
-      row.counts += d.counts;
+      // The steady part when the run counted one (output.steady_window), else the whole run.
+      const json j = json::parse(io::read_file((run / "results.json").string()));
+      if (j.contains("steady") && j["steady"].contains("counts")) {
+        const json& sc = j["steady"]["counts"];
+        Counts s;
+        s.tp = sc.at("tp").get<long long>();
+        s.fn = sc.at("fn").get<long long>();
+        s.tn = sc.at("tn").get<long long>();
+        s.fp = sc.at("fp").get<long long>();
+        s.lost = sc.at("lost").get<long long>();
+        row.counts += s;
+        const auto& w = j["steady"]["window_s"];
+        const std::string text = "[" + config::format_double(w.at(0).get<double>()) + ", " +
+                                 config::format_double(w.at(1).get<double>()) + "] s";
+        if (std::find(res.steady_windows.begin(), res.steady_windows.end(), text) == res.steady_windows.end())
+          res.steady_windows.push_back(text);
+        steady_cases++;
+      } else {
+        row.counts += d.counts;
+        whole_cases++;
+      }
       ++row.seeds_done;
     } catch (const std::exception& e) {
       res.failed_cases.push_back(c.dir + ": " + e.what());
       ++row.seeds_failed;
     }
   }
+  res.mixed_counting = steady_cases > 0 && whole_cases > 0;
   for (auto& r : res.rows) {
     r.tnr = wilson_interval(r.counts.tn, r.counts.tn + r.counts.fp);
     r.tpr = wilson_interval(r.counts.tp, r.counts.tp + r.counts.fn);
@@ -305,10 +327,15 @@ void write_sweep_outputs(const std::string& dir, const SweepResult& r) {
   j["seeds"] = r.plan.seeds;
   j["rows"] = rows;
   j["failed_cases"] = r.failed_cases;
-  j["method"] = "TNR/TPR pooled over seeds per grid point and algorithm, 95 % Wilson intervals";
+  j["method"] = "TNR/TPR pooled over seeds per grid point and algorithm, 95 % Wilson intervals" +
+                std::string(r.steady_windows.empty() ? "; whole runs counted"
+                                                     : "; only the particles fed in the steady window counted");
+  j["steady_windows"] = r.steady_windows;
   io::write_file_atomic((fs::path(dir) / "sweep.csv").string(), csv.str());
   io::write_file_atomic((fs::path(dir) / "sweep.json").string(), j.dump(2) + "\n");
   io::write_file_atomic((fs::path(dir) / "sweep.html").string(), sweep_html(r));
+  if (is_characteristic_sweep(r.plan))
+    io::write_file_atomic((fs::path(dir) / "characteristic-curves.svg").string(), characteristic_svg(r));
 }
 
 std::string sweep_html(const SweepResult& r) {
@@ -366,6 +393,19 @@ std::string sweep_html(const SweepResult& r) {
   h << ". Seeds: " << r.plan.seeds.size() << ". TNR/TPR pooled over seeds with 95 % Wilson intervals "
     << "(positive = particle that should not be ejected).</p>\n";
   for (const auto& f : r.failed_cases) h << "<p class=\"note\">failed: " << html_escape(f) << "</p>\n";
+  if (!r.steady_windows.empty()) {
+    h << "<p>Counted: only the particles fed in the steady window";
+    for (const auto& w : r.steady_windows) h << " " << html_escape(w);
+    h << " (output.steady_window)" << (r.mixed_counting ? "; <b>some cases counted whole runs</b>" : "")
+      << ".</p>\n";
+  }
+  if (is_characteristic_sweep(r.plan)) {
+    h << "<h2>Characteristic curves</h2>\n<p>Grey: the published fit of the KIT sorter (quadratic in the "
+         "accept and reject mass flows, fitted to 10&ndash;410 g/s and 10&ndash;50 % reject over the steady "
+         "part of each run; public KIT-ISAS ControlledRecirculation code), drawn over its own range. Its "
+         "machine and algorithm differ from this one: compare the shapes. Bands: 95 % Wilson intervals.</p>\n";
+    for (const auto& p : characteristic_plots(r)) h << svg_line_plot(p);
+  }
   for (auto* m : {&tnr, &tpr}) {
     LinePlot p;
     p.title = (m == &tnr ? "TNR" : "TPR") + std::string(" against ") + axes.front().key;

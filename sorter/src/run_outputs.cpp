@@ -118,33 +118,52 @@ void RunRecorder::write_trajectories_csv(const std::string& path,
 
 nlohmann::ordered_json RunRecorder::evaluation(const Simulation& sim) const {
   // Positive = a particle that should NOT be ejected (paper, Sec. 6.2).
-  long long tp = 0, fn = 0, tn = 0, fp = 0, lost = 0, in_flight = 0;
+  struct Tally {
+    long long tp = 0, fn = 0, tn = 0, fp = 0, lost = 0, in_flight = 0, particles = 0;
+  };
+  Tally all, steady;
   const dem::World& w = sim.world();
   const auto& eject = sim.settings().class_eject;
+  const auto& window = sim.settings().output.steady_window;
   for (const auto& r : w.records()) {
     const std::string fate = fate_of(w, r);
     const bool negative = eject[r.class_index];
-    if (fate == Machine::accept_hopper) {
-      (negative ? fp : tp)++;
-    } else if (fate == Machine::reject_hopper) {
-      (negative ? tn : fn)++;
-    } else if (fate == "lost") {
-      ++lost;
-    } else {
-      ++in_flight;
+    const bool in_window = window.size() == 2 && r.inserted_at >= window[0] && r.inserted_at < window[1];
+    for (Tally* t : {&all, &steady}) {
+      if (t == &steady && !in_window) continue;
+      ++t->particles;
+      if (fate == Machine::accept_hopper) {
+        (negative ? t->fp : t->tp)++;
+      } else if (fate == Machine::reject_hopper) {
+        (negative ? t->tn : t->fn)++;
+      } else if (fate == "lost") {
+        ++t->lost;
+      } else {
+        ++t->in_flight;
+      }
     }
   }
-  const analysis::RateInterval tnr = analysis::wilson_interval(tn, tn + fp);
-  const analysis::RateInterval tpr = analysis::wilson_interval(tp, tp + fn);
   auto rate = [](double x) { return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(); };
+  auto rates = [&](const Tally& t, nlohmann::ordered_json& j) {
+    const analysis::RateInterval tnr = analysis::wilson_interval(t.tn, t.tn + t.fp);
+    const analysis::RateInterval tpr = analysis::wilson_interval(t.tp, t.tp + t.fn);
+    j["counts"] = {{"tp", t.tp}, {"fn", t.fn}, {"tn", t.tn}, {"fp", t.fp}, {"lost", t.lost + t.in_flight}};
+    j["tnr"] = rate(tnr.rate);
+    j["tpr"] = rate(tpr.rate);
+    j["tnr_ci95"] = {rate(tnr.lo), rate(tnr.hi)};
+    j["tpr_ci95"] = {rate(tpr.lo), rate(tpr.hi)};
+  };
   nlohmann::ordered_json j;
-  j["counts"] = {{"tp", tp}, {"fn", fn}, {"tn", tn}, {"fp", fp}, {"lost", lost + in_flight}};
-  j["tnr"] = rate(tnr.rate);
-  j["tpr"] = rate(tpr.rate);
-  j["tnr_ci95"] = {rate(tnr.lo), rate(tnr.hi)};
-  j["tpr_ci95"] = {rate(tpr.lo), rate(tpr.hi)};
-  j["in_flight_at_end"] = in_flight;
+  rates(all, j);
+  j["in_flight_at_end"] = all.in_flight;
   j["particles_inserted"] = static_cast<long long>(w.records().size());
+  if (window.size() == 2) {
+    nlohmann::ordered_json st;
+    st["window_s"] = {window[0], window[1]};
+    st["particles"] = steady.particles;
+    rates(steady, st);
+    j["steady"] = st;
+  }
   return j;
 }
 

@@ -55,6 +55,17 @@ void read_top_level(config::Section root, ScenarioSettings& s, const std::string
       "max_air_speed", s.safety.max_air_speed,
       {"m/s", "Fastest believable air velocity (the jets' effective exit velocity is ~100 m/s).",
        Range::positive()});
+  o.steady_window = out.get(
+      "steady_window", o.steady_window,
+      {"s", "[start, end]: results.json also counts (under `steady`) only the particles fed in this "
+            "window of simulated time, away from the feed's first and last particles, which meet "
+            "fewer neighbours than in steady operation (a characteristic curve counts the steady "
+            "part only). `sortsim sweep` uses these counts when present. Empty: none."});
+  out.check(o.steady_window.empty() ||
+                (o.steady_window.size() == 2 && o.steady_window[0] >= 0.0 &&
+                 o.steady_window[1] > o.steady_window[0]),
+            "steady_window", "[start, end] with 0 <= start < end (s), or []",
+            std::to_string(o.steady_window.size()) + " values");
   o.camera_samples = out.get("camera_samples", o.camera_samples,
                              {"", "Camera frames kept in camera/samples/ for the report.",
                               Range::non_negative()});
@@ -104,6 +115,34 @@ std::string read_algorithm_choice(config::Section root, double* latency = nullpt
   return name;
 }
 
+// feeder.reject_fraction: the target fraction of a sorter's characteristic curve, as one key (a
+// sweep over it needs no pair of feed_fractions that sum to 1). Read here, not by the DEM, since
+// which classes are ejected is the sorter's to say.
+void apply_reject_fraction(config::Section root, ScenarioSettings& s) {
+  auto f = root.section("feeder", "");
+  if (!f.documenting() && !f.has("reject_fraction")) return;
+  const double r = f.get(
+      "reject_fraction", 0.3,
+      {"", "Mass fraction of the feed in the classes to be ejected (the target fraction of a sorter's "
+           "characteristic curve). When given, it replaces particle_classes.<name>.feed_fraction: "
+           "the ejected classes share it, the others share the rest, each in proportion to its own "
+           "feed_fraction. Absent: the feed_fractions as given.",
+       Range::fraction()});
+  if (f.documenting()) return;
+  double eject_sum = 0.0, accept_sum = 0.0;
+  for (std::size_t c = 0; c < s.dem.classes.size(); ++c)
+    (s.class_eject[c] ? eject_sum : accept_sum) += s.dem.classes[c].feed_fraction;
+  f.check(r == 0.0 || eject_sum > 0.0, "reject_fraction",
+          "a class to eject with feed_fraction > 0 to share it", "none");
+  f.check(r == 1.0 || accept_sum > 0.0, "reject_fraction",
+          "a class to keep with feed_fraction > 0 to share the rest", "none");
+  for (std::size_t c = 0; c < s.dem.classes.size(); ++c) {
+    auto& x = s.dem.classes[c].feed_fraction;
+    x = s.class_eject[c] ? (eject_sum > 0.0 ? r * x / eject_sum : 0.0)
+                         : (accept_sum > 0.0 ? (1.0 - r) * x / accept_sum : 0.0);
+  }
+}
+
 coupling::ValveSettings read_valves(config::Section root) {
   return coupling::read_valve_settings(
       root.section("sorter", "").section("nozzle_array", "")
@@ -126,6 +165,7 @@ ScenarioSettings read_scenario_settings(config::Scenario& scenario) {
   if (root.has("air")) s.air = cfd::read_settings(root);
   s.coupling = coupling::read_settings(root);
   read_classes(root, s);
+  apply_reject_fraction(root, s);
   s.algorithm = read_algorithm_choice(root, &s.algorithm_latency);
   return s;
 }
@@ -162,6 +202,7 @@ std::string scenario_reference_markdown() {
   cfd::read_settings(root);
   coupling::read_settings(root);
   read_classes(root, s);
+  apply_reject_fraction(root, s);
   read_algorithm_choice(root);
   return d.markdown() + registered_names_markdown();
 }

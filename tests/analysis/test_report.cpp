@@ -372,3 +372,63 @@ TEST(AnalysisSweep, PlanRoundTripsAndGathersFinishedCases) {
   EXPECT_EQ(html.find("<script"), std::string::npos);
   fs::remove_all(root);
 }
+
+// The KIT sorter's fit at 70/30 (the values its authors' code gives, public KIT-ISAS
+// ControlledRecirculation, Kennlinie/zetaSeparation.m): TPR 0.972 / 0.939 / 0.852 and TNR 0.969 /
+// 0.941 / 0.872 at 100 / 200 / 410 g/s.
+TEST(AnalysisCharacteristic, KitFitGivesItsPublishedValues) {
+  const double m[] = {100, 200, 410}, tpr[] = {0.972, 0.939, 0.852}, tnr[] = {0.969, 0.941, 0.872};
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(kit_characteristic_tpr(0.7 * m[i], 0.3 * m[i]), tpr[i], 6e-4) << m[i];
+    EXPECT_NEAR(kit_characteristic_tnr(0.7 * m[i], 0.3 * m[i]), tnr[i], 6e-4) << m[i];
+  }
+  EXPECT_EQ(kit_characteristic_tpr(0.0, 5000.0), 1.0) << "clipped to [0, 1] (a quadratic far outside its range)";
+}
+
+// A sweep over mass flow x reject fraction: the steady counts of results.json are what is pooled
+// (and said so), and the characteristic figure has a banded line per algorithm and fraction and the
+// KIT fit per fraction.
+TEST(AnalysisCharacteristic, SweepCountsTheSteadyPartAndDrawsTheCurves) {
+  const std::string root = fresh_temp_dir("report-characteristic");
+  const std::string scenario = root + "/s.yaml";
+  sortsim::io::write_file_atomic(scenario, "seed: 1\n");
+  const auto plan = make_sweep_plan(scenario, {parse_sweep_axis("feeder.mass_flow=0.05,0.2,0.5"),
+                                               parse_sweep_axis("feeder.reject_fraction=0.1,0.3")},
+                                    {}, {"ideal", "predictive_tracking"}, {1}, 1.0);
+  ASSERT_TRUE(is_characteristic_sweep(plan));
+  for (const auto& c : plan.cases) {
+    const std::string point_dir = fs::path(c.dir).parent_path().parent_path().string();
+    write_fixture_run(root, point_dir, {c.algorithm, 0.95, 0.03}, c.seed);
+  }
+  // Case 0: a steady part with its own counts (10 + 0 accept, 3 + 1 reject).
+  const fs::path res = fs::path(root) / plan.cases[0].dir / "results.json";
+  auto j = nlohmann::json::parse(sortsim::io::read_file(res.string()));
+  j["steady"] = {{"window_s", {0.3, 0.8}},
+                 {"particles", 14},
+                 {"counts", {{"tp", 10}, {"fn", 0}, {"tn", 3}, {"fp", 1}, {"lost", 0}}}};
+  sortsim::io::write_file_atomic(res.string(), j.dump());
+  const SweepResult r = gather_sweep(root, plan);
+  ASSERT_EQ(r.steady_windows, (std::vector<std::string>{"[0.3, 0.8] s"}));
+  EXPECT_TRUE(r.mixed_counting);
+  EXPECT_EQ(r.rows[0].counts.tp, 10);
+  EXPECT_EQ(r.rows[0].counts.tn, 3);
+  EXPECT_NEAR(r.rows[0].tnr.rate, 0.75, 1e-12);
+  const auto plots = characteristic_plots(r);
+  ASSERT_EQ(plots.size(), 2u);
+  // 2 algorithms x 2 fractions measured, 2 KIT curves.
+  ASSERT_EQ(plots[0].series.size(), 6u);
+  EXPECT_TRUE(plots[0].series[0].band);
+  EXPECT_EQ(plots[0].series[0].x, (std::vector<double>{50, 200, 500}));
+  EXPECT_NE(plots[0].series[0].dash, plots[0].series[2].dash) << "the fractions are told apart";
+  EXPECT_EQ(plots[0].series[4].name, "KIT fit, reject 0.1");
+  EXPECT_FALSE(plots[0].series[4].markers);
+  EXPECT_LE(plots[0].series[4].x.back(), 410.0) << "the fit is drawn over its own range only";
+  write_sweep_outputs(root, r);
+  const std::string svg = sortsim::io::read_file(root + "/characteristic-curves.svg");
+  EXPECT_NE(svg.find("KIT fit, reject 0.3"), std::string::npos);
+  EXPECT_NE(svg.find("class=\"band\""), std::string::npos);
+  const std::string html = sortsim::io::read_file(root + "/sweep.html");
+  EXPECT_NE(html.find("Characteristic curves"), std::string::npos);
+  EXPECT_NE(html.find("steady window [0.3, 0.8] s"), std::string::npos);
+  fs::remove_all(root);
+}

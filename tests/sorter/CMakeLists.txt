@@ -1,6 +1,6 @@
 # test_sorter: the classical sorting algorithms on synthetic frames (label "sorter;fast"); with
 # render/ in the build, also detection and tracking on frames of the real camera.
-set(SORTER_TEST_SOURCES test_algorithms.cpp test_algorithm_loop.cpp)
+set(SORTER_TEST_SOURCES test_algorithms.cpp test_algorithm_loop.cpp test_scenario_settings.cpp)
 if(TARGET sortsim_render)
   list(APPEND SORTER_TEST_SOURCES test_rendered.cpp)
 endif()

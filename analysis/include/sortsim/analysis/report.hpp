@@ -181,11 +181,16 @@ struct SweepResult {
   SweepPlan plan;
   std::vector<SweepRow> rows;
   std::vector<std::string> failed_cases;  // "case dir: reason"
+  // The steady windows the counts come from (results.json's `steady`, output.steady_window), as
+  // "[a, b] s", one per distinct window; empty: whole runs were counted.
+  std::vector<std::string> steady_windows;
+  bool mixed_counting = false;  // some cases counted steady, others whole
 };
 SweepResult gather_sweep(const std::string& dir, const SweepPlan& plan);
 // DIR/sweep.csv, DIR/sweep.json, DIR/sweep.html (TNR/TPR against the first axis per algorithm).
 void write_sweep_outputs(const std::string& dir, const SweepResult& result);
 std::string sweep_html(const SweepResult& result);
+
 
 // ---- building blocks shared by the report and the sweep page --------------------------------
 // A CSV file read whole; fields may be quoted ("a,b" and "" escapes). Columns are looked up by
@@ -219,6 +224,9 @@ struct PlotSeries {
   std::string colour;  // CSS colour
   std::vector<double> x, y, lo, hi;  // lo/hi may be empty
   bool dashed = false;
+  std::string dash;      // stroke-dasharray, overrides `dashed` when not empty ("2,3": dotted)
+  bool band = false;     // lo/hi as a shaded band instead of error bars
+  bool markers = true;   // a dot at each point (off for dense reference curves)
 };
 struct LinePlot {
   std::string title, x_label, y_label;
@@ -228,6 +236,17 @@ struct LinePlot {
   int width_px = 640, height_px = 360;
 };
 std::string svg_line_plot(const LinePlot& plot);
+
+// Characteristic curves: a sweep whose first axis is feeder.mass_flow (and, optionally, an axis
+// feeder.reject_fraction). TPR and TNR against mass flow in g/s, a line and 95 % band per algorithm
+// and fraction, and the KIT sorter's published fit per fraction (kit_characteristic_*: qp, qn the
+// accept and reject mass flows in g/s). write_sweep_outputs also writes DIR/characteristic-curves.svg.
+bool is_characteristic_sweep(const SweepPlan& plan);
+std::vector<LinePlot> characteristic_plots(const SweepResult& result);
+std::string characteristic_svg(const SweepResult& result);
+double kit_characteristic_tpr(double qp, double qn);
+double kit_characteristic_tnr(double qp, double qn);
+
 // A colour per algorithm, the same in every figure.
 std::string algorithm_colour(const std::string& algorithm, size_t index);
 

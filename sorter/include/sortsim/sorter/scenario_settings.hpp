@@ -24,6 +24,7 @@ struct OutputSettings {
   double trajectory_interval = 0.002; // s between trajectory samples past the belt end
   int trajectory_every = 5;           // sample every n-th particle's trajectory
   int camera_samples = 4;             // camera frames kept in camera/samples/ for the report
+  std::vector<double> steady_window;  // s: [start, end) of insertion times counted as steady (empty: none)
 };
 
 // Blow-up detection: bounds no healthy run comes near (the jets' effective exit velocity is ~100 m/s;

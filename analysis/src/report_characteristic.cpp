@@ -1,0 +1,153 @@
+// Sorter characteristic curves (a sweep whose first axis is feeder.mass_flow): TPR and TNR against
+// the mass flow, a line per algorithm and target (reject) fraction with its 95 % band, and the
+// published characteristic fit of the KIT sorter beside them.
+#include "sortsim/core/config.hpp"
+#include "sortsim/analysis/report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+namespace sortsim::analysis::report {
+
+namespace {
+constexpr const char* kMassFlowKey = "feeder.mass_flow";
+constexpr const char* kFractionKey = "feeder.reject_fraction";
+const char* const kDashes[] = {"", "7,4", "2,3", "10,3,2,3"};
+
+int axis_index(const SweepPlan& p, const std::string& key) {
+  for (size_t k = 0; k < p.axes.size(); ++k)
+    if (p.axes[k].key == key) return static_cast<int>(k);
+  return -1;
+}
+double number(const std::string& s) {
+  try {
+    return std::stod(s);
+  } catch (const std::exception&) {
+    return std::nan("");
+  }
+}
+}  // namespace
+
+// The KIT-ISAS group's fit of a simulated belt sorter's TPR and TNR, quadratic in the per-class
+// mass flows on the belt (qp: accept classes, qn: reject classes, g/s), from a simulation series at
+// 10-410 g/s and 10-50 % reject, averaged over its steady part t = 1.5-5 s. Source: the public
+// KIT-ISAS ControlledRecirculation code (MATLAB), files Kennlinie/zetaSeparation.m and
+// Control/epsilonSeparation.m. Clipped to [0, 1] as there.
+double kit_characteristic_tpr(double qp, double qn) {
+  const double v = 0.9987 - 0.0005102 * qn - 0.0001224 * qp + 2.78e-6 * qn * qn - 5.177e-6 * qn * qp +
+                   1.115e-6 * qp * qp;
+  return std::clamp(v, 0.0, 1.0);
+}
+double kit_characteristic_tnr(double qp, double qn) {
+  const double v = 0.995 - 0.000233 * qn - 0.0002466 * qp + 1.162e-6 * qn * qn - 4.867e-6 * qn * qp +
+                   1.583e-6 * qp * qp;
+  return std::clamp(v, 0.0, 1.0);
+}
+
+bool is_characteristic_sweep(const SweepPlan& plan) {
+  return !plan.axes.empty() && plan.axes.front().key == kMassFlowKey;
+}
+
+std::vector<LinePlot> characteristic_plots(const SweepResult& r) {
+  const SweepPlan& plan = r.plan;
+  const int fi = axis_index(plan, kFractionKey);
+  const std::vector<std::string> fractions =
+      fi >= 0 ? plan.axes[fi].values : std::vector<std::string>{""};
+  auto dash_of = [&](const std::string& f) {
+    const size_t i = static_cast<size_t>(std::find(fractions.begin(), fractions.end(), f) - fractions.begin());
+    return std::string(kDashes[i % 4]);
+  };
+  // One series per algorithm x fraction x the other axes' values, in the rows' order.
+  std::map<std::string, std::pair<PlotSeries, PlotSeries>> series;  // name -> (TPR, TNR)
+  std::vector<std::string> order;
+  for (const auto& row : r.rows) {
+    std::string name = row.algorithm;
+    std::string fraction = fi >= 0 ? row.point[fi] : "";
+    if (fi >= 0) name += ", reject " + fraction;
+    for (size_t k = 1; k < plan.axes.size(); ++k)
+      if (static_cast<int>(k) != fi) name += ", " + plan.axes[k].key + "=" + row.point[k];
+    if (!series.count(name)) {
+      order.push_back(name);
+      const size_t ai = static_cast<size_t>(
+          std::find(plan.algorithms.begin(), plan.algorithms.end(), row.algorithm) - plan.algorithms.begin());
+      PlotSeries s{name, algorithm_colour(row.algorithm, ai), {}, {}, {}, {}, false};
+      s.dash = dash_of(fraction);
+      s.band = true;
+      series[name] = {s, s};
+    }
+    auto& [tpr, tnr] = series[name];
+    const double x = 1e3 * number(row.point.front());
+    for (auto* p : {&tpr, &tnr}) {
+      const RateInterval& ri = p == &tpr ? row.tpr : row.tnr;
+      p->x.push_back(x);
+      p->y.push_back(ri.trials ? ri.rate : std::nan(""));
+      p->lo.push_back(ri.trials ? ri.lo : std::nan(""));
+      p->hi.push_back(ri.trials ? ri.hi : std::nan(""));
+    }
+  }
+  LinePlot tpr_plot, tnr_plot;
+  tpr_plot.title = "TPR against mass flow (kept accept particles)";
+  tnr_plot.title = "TNR against mass flow (ejected reject particles)";
+  for (auto* p : {&tpr_plot, &tnr_plot}) {
+    p->x_label = "mass flow (g/s)";
+    p->y_label = p == &tpr_plot ? "TPR = TP/(TP+FN)" : "TNR = TN/(TN+FP)";
+    p->y_max = 1.0;
+    p->width_px = 900;
+    p->height_px = 420;
+  }
+  for (const auto& n : order) {
+    tpr_plot.series.push_back(series[n].first);
+    tnr_plot.series.push_back(series[n].second);
+  }
+  // The KIT fit for each swept fraction, over its own range (10-410 g/s) within the sweep's.
+  double x_max = 0.0;
+  for (const auto& v : plan.axes.front().values) x_max = std::max(x_max, 1e3 * number(v));
+  if (fi >= 0) {
+    for (const auto& f : fractions) {
+      const double rf = number(f);
+      if (!std::isfinite(rf)) continue;
+      PlotSeries a{"KIT fit, reject " + f, "#7a7a7a", {}, {}, {}, {}, false};
+      a.dash = dash_of(f);
+      a.markers = false;
+      PlotSeries b = a;
+      for (double m = 10.0; m <= std::min(410.0, x_max) + 1e-9; m += 5.0) {
+        const double qn = rf * m, qp = (1.0 - rf) * m;
+        a.x.push_back(m);
+        a.y.push_back(kit_characteristic_tpr(qp, qn));
+        b.x.push_back(m);
+        b.y.push_back(kit_characteristic_tnr(qp, qn));
+      }
+      tpr_plot.series.push_back(a);
+      tnr_plot.series.push_back(b);
+    }
+  }
+  return {tpr_plot, tnr_plot};
+}
+
+std::string characteristic_svg(const SweepResult& r) {
+  const auto plots = characteristic_plots(r);
+  int w = 0, h = 0;
+  for (const auto& p : plots) {
+    w = std::max(w, p.width_px);
+    h += p.height_px;
+  }
+  std::ostringstream s;
+  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << w << "\" height=\"" << h << "\" viewBox=\"0 0 "
+    << w << " " << h << "\" font-family=\"sans-serif\" font-size=\"11\">\n"
+    << "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n";
+  int y = 0;
+  for (const auto& p : plots) {
+    std::string one = svg_line_plot(p);
+    // Nested: each panel keeps its own coordinates, shifted down.
+    const auto at = one.find("<svg ");
+    if (at != std::string::npos) one.insert(at + 5, "y=\"" + std::to_string(y) + "\" ");
+    s << one;
+    y += p.height_px;
+  }
+  s << "</svg>\n";
+  return s.str();
+}
+
+}  // namespace sortsim::analysis::report
