@@ -42,9 +42,14 @@ CLI::Validator range(double lo, double hi) {
                         "range");
 }
 
-CLI::Validator one_of(std::vector<std::string> choices) {
+std::string joined(const std::vector<std::string>& names) {
   std::string all;
-  for (const auto& c : choices) all += (all.empty() ? "" : ", ") + c;
+  for (const auto& c : names) all += (all.empty() ? "" : ", ") + c;
+  return all;
+}
+
+CLI::Validator one_of(std::vector<std::string> choices) {
+  const std::string all = joined(choices);
   return CLI::Validator(
       [choices, all](std::string& s) -> std::string {
         for (const auto& c : choices)

@@ -14,5 +14,7 @@ CLI::Validator positive();                      // a number > 0
 CLI::Validator non_negative();                  // a number >= 0
 CLI::Validator range(double lo, double hi);     // a number in [lo, hi]
 CLI::Validator one_of(std::vector<std::string> choices);
+// "a, b, c": the names of a registry for a help text (so that it never lags behind the registry).
+std::string joined(const std::vector<std::string>& names);
 
 }  // namespace sortsim::app::check

@@ -176,8 +176,8 @@ void setup(CLI::App& sub) {
   static Options o;
   sub.add_option("scenarios", o.scenarios, "Scenario files (each gets its own folder, named by stem)");
   sub.add_option("--algorithms", o.algorithms,
-                 "Comma-separated algorithms (default: all registered: none, oracle, line_scan, "
-                 "predictive_tracking, gridsort)");
+                 "Comma-separated algorithms (default: all registered: " +
+                     check::joined(sorter::AlgorithmRegistry::names()) + ")");
   sub.add_option("--seeds", o.seeds, "K for seeds 1..K, or a list 1,5,9 (default 1)");
   sub.add_option("--duration", o.duration, "Simulated seconds of feeding for every run")
       ->check(check::positive());

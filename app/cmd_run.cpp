@@ -3,6 +3,7 @@
 #include "command.hpp"
 
 #include "sortsim/core/progress.hpp"
+#include "sortsim/sorter/algorithm.hpp"
 #include "sortsim/sorter/run.hpp"
 
 #include <cstdio>
@@ -25,8 +26,8 @@ void setup(CLI::App& sub) {
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   sub.add_option("--algorithm", o.algorithm,
-                 "Sorting algorithm (overrides algorithm.name): none, oracle, line_scan, "
-                 "predictive_tracking, gridsort; a - reads as _");
+                 "Sorting algorithm (overrides algorithm.name): " + check::joined(sorter::AlgorithmRegistry::names()) +
+                     "; a - reads as _");
   sub.add_flag("--force", o.force, "Write into an existing, non-empty output folder");
   sub.add_flag("--camera-frames", o.camera_frames,
                "Write the camera's PNG frames (RGB and labels) to OUT/camera/");

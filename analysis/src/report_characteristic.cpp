@@ -72,7 +72,7 @@ std::vector<LinePlot> characteristic_plots(const SweepResult& r) {
       order.push_back(name);
       const size_t ai = static_cast<size_t>(
           std::find(plan.algorithms.begin(), plan.algorithms.end(), row.algorithm) - plan.algorithms.begin());
-      PlotSeries s{name, algorithm_colour(row.algorithm, ai), {}, {}, {}, {}, false};
+      PlotSeries s = PlotSeries::named(name, algorithm_colour(row.algorithm, ai));
       s.dash = dash_of(fraction);
       s.band = true;
       series[name] = {s, s};
@@ -108,7 +108,7 @@ std::vector<LinePlot> characteristic_plots(const SweepResult& r) {
     for (const auto& f : fractions) {
       const double rf = number(f);
       if (!std::isfinite(rf)) continue;
-      PlotSeries a{"KIT fit, reject " + f, "#7a7a7a", {}, {}, {}, {}, false};
+      PlotSeries a = PlotSeries::named("KIT fit, reject " + f, "#7a7a7a");
       a.dash = dash_of(f);
       a.markers = false;
       PlotSeries b = a;
@@ -148,6 +148,48 @@ std::string characteristic_svg(const SweepResult& r) {
   }
   s << "</svg>\n";
   return s.str();
+}
+
+}  // namespace sortsim::analysis::report
+
+namespace sortsim::analysis::report {
+
+bool is_trade_off_sweep(const SweepPlan& plan) {
+  if (plan.axes.empty() || is_characteristic_sweep(plan)) return false;
+  for (const auto& v : plan.axes.front().values)
+    if (!std::isfinite(number(v))) return false;
+  return true;
+}
+
+LinePlot trade_off_plot(const SweepResult& r) {
+  const SweepPlan& plan = r.plan;
+  std::map<std::string, PlotSeries> series;
+  std::vector<std::string> order;
+  for (const auto& row : r.rows) {
+    std::string name = row.algorithm;
+    for (size_t k = 1; k < plan.axes.size(); ++k) name += ", " + plan.axes[k].key + "=" + row.point[k];
+    if (!series.count(name)) {
+      order.push_back(name);
+      const size_t ai = static_cast<size_t>(
+          std::find(plan.algorithms.begin(), plan.algorithms.end(), row.algorithm) - plan.algorithms.begin());
+      series[name] = PlotSeries::named(name, algorithm_colour(row.algorithm, ai));
+    }
+    if (!row.tpr.trials || !row.tnr.trials) continue;
+    PlotSeries& s = series[name];
+    s.x.push_back(row.tpr.rate);
+    s.y.push_back(row.tnr.rate);
+    s.lo.push_back(row.tnr.lo);
+    s.hi.push_back(row.tnr.hi);
+    s.point_labels.push_back(row.point.front());
+  }
+  LinePlot p;
+  p.title = "Trade-off: TNR against TPR as " + plan.axes.front().key + " varies (labels: its value)";
+  p.x_label = "TPR = TP/(TP+FN) (accept particles kept)";
+  p.y_label = "TNR = TN/(TN+FP)";
+  p.width_px = 900;
+  p.height_px = 420;
+  for (const auto& n : order) p.series.push_back(series[n]);
+  return p;
 }
 
 }  // namespace sortsim::analysis::report

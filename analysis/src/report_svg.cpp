@@ -186,6 +186,9 @@ std::string svg_line_plot(const LinePlot& plot) {
           << f1(a) << "H" << f1(x + 4) << "M" << f1(x - 4) << "," << f1(b) << "H" << f1(x + 4)
           << "\" stroke=\"" << se.colour << "\" fill=\"none\"/>\n";
       }
+      if (i < se.point_labels.size())
+        s << "<text x=\"" << f1(x + 5) << "\" y=\"" << f1(f.py(se.y[i]) - 5) << "\" class=\"tick\" fill=\""
+          << se.colour << "\">" << html_escape(se.point_labels[i]) << "</text>\n";
       s << "<circle cx=\"" << f1(x) << "\" cy=\"" << f1(f.py(se.y[i])) << "\" r=\"3.5\" fill=\""
         << se.colour << "\"><title>" << html_escape(se.name) << ": " << fmt(se.y[i], 4);
       if (i < se.lo.size() && i < se.hi.size())

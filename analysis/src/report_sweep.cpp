@@ -336,6 +336,8 @@ void write_sweep_outputs(const std::string& dir, const SweepResult& r) {
   io::write_file_atomic((fs::path(dir) / "sweep.html").string(), sweep_html(r));
   if (is_characteristic_sweep(r.plan))
     io::write_file_atomic((fs::path(dir) / "characteristic-curves.svg").string(), characteristic_svg(r));
+  if (is_trade_off_sweep(r.plan))
+    io::write_file_atomic((fs::path(dir) / "trade-off.svg").string(), svg_line_plot(trade_off_plot(r)));
 }
 
 std::string sweep_html(const SweepResult& r) {
@@ -365,8 +367,8 @@ std::string sweep_html(const SweepResult& r) {
           std::find(r.plan.algorithms.begin(), r.plan.algorithms.end(), row.algorithm) - r.plan.algorithms.begin());
       const std::string colour = algorithm_colour(row.algorithm, ai);
       const bool dashed = (order.size() - 1) / std::max<size_t>(1, r.plan.algorithms.size()) % 2 == 1;
-      tnr[name] = {name, colour, {}, {}, {}, {}, dashed};
-      tpr[name] = {name, colour, {}, {}, {}, {}, dashed};
+      tnr[name] = PlotSeries::named(name, colour, dashed);
+      tpr[name] = PlotSeries::named(name, colour, dashed);
     }
     for (auto* m : {&tnr, &tpr}) {
       const RateInterval& ri = m == &tnr ? row.tnr : row.tpr;
@@ -405,6 +407,11 @@ std::string sweep_html(const SweepResult& r) {
          "part of each run; public KIT-ISAS ControlledRecirculation code), drawn over its own range. Its "
          "machine and algorithm differ from this one: compare the shapes. Bands: 95 % Wilson intervals.</p>\n";
     for (const auto& p : characteristic_plots(r)) h << svg_line_plot(p);
+  }
+  if (is_trade_off_sweep(r.plan)) {
+    h << "<h2>Trade-off</h2>\n<p>Each line runs through the values of " << html_escape(axes.front().key)
+      << " in order (labels); up and to the right is better. Error bars: the TNR's 95 % interval.</p>\n"
+      << svg_line_plot(trade_off_plot(r));
   }
   for (auto* m : {&tnr, &tpr}) {
     LinePlot p;

@@ -432,3 +432,33 @@ TEST(AnalysisCharacteristic, SweepCountsTheSteadyPartAndDrawsTheCurves) {
   EXPECT_NE(html.find("steady window [0.3, 0.8] s"), std::string::npos);
   fs::remove_all(root);
 }
+
+// A setting swept alone gives its TNR/TPR trade-off: a line per algorithm through the setting's
+// values, each point labelled; the figure is written beside the table.
+TEST(AnalysisCharacteristic, SettingSweepDrawsItsTradeOff) {
+  const std::string root = fresh_temp_dir("report-trade-off");
+  const std::string scenario = root + "/s.yaml";
+  sortsim::io::write_file_atomic(scenario, "seed: 1\n");
+  const auto plan = make_sweep_plan(scenario, {parse_sweep_axis("sorter.splitter.tip_z=-0.02,-0.015,-0.01")}, {},
+                                    {"oracle", "predictive_tracking"}, {1, 2}, 1.0);
+  ASSERT_TRUE(is_trade_off_sweep(plan));
+  ASSERT_FALSE(is_characteristic_sweep(plan));
+  for (const auto& c : plan.cases) {
+    const std::string point_dir = fs::path(c.dir).parent_path().parent_path().string();
+    write_fixture_run(root, point_dir, {c.algorithm, 0.95, 0.03}, c.seed);
+  }
+  const SweepResult r = gather_sweep(root, plan);
+  const LinePlot p = trade_off_plot(r);
+  ASSERT_EQ(p.series.size(), 2u);
+  EXPECT_EQ(p.series[0].point_labels, (std::vector<std::string>{"-0.02", "-0.015", "-0.01"}));
+  EXPECT_EQ(p.series[0].x.size(), 3u);
+  EXPECT_EQ(p.series[0].x[0], r.rows[0].tpr.rate) << "x is the TPR, y the TNR";
+  EXPECT_EQ(p.series[0].y[0], r.rows[0].tnr.rate);
+  write_sweep_outputs(root, r);
+  EXPECT_NE(sortsim::io::read_file(root + "/trade-off.svg").find("-0.015"), std::string::npos);
+  EXPECT_NE(sortsim::io::read_file(root + "/sweep.html").find("Trade-off"), std::string::npos);
+  EXPECT_FALSE(is_trade_off_sweep(make_sweep_plan(scenario, {parse_sweep_axis("algorithm.x.rule=kit,extent")}, {},
+                                                  {"oracle"}, {1}, 1.0)))
+      << "a setting that is not a number has no trade-off line";
+  fs::remove_all(root);
+}

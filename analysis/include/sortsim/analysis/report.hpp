@@ -220,6 +220,13 @@ std::string html_escape(const std::string& text);
 
 // A plot of y against x with one series per name and vertical interval bars (an SVG element).
 struct PlotSeries {
+  static PlotSeries named(std::string name, std::string colour, bool dashed = false) {
+    PlotSeries s;
+    s.name = std::move(name);
+    s.colour = std::move(colour);
+    s.dashed = dashed;
+    return s;
+  }
   std::string name;
   std::string colour;  // CSS colour
   std::vector<double> x, y, lo, hi;  // lo/hi may be empty
@@ -227,6 +234,7 @@ struct PlotSeries {
   std::string dash;      // stroke-dasharray, overrides `dashed` when not empty ("2,3": dotted)
   bool band = false;     // lo/hi as a shaded band instead of error bars
   bool markers = true;   // a dot at each point (off for dense reference curves)
+  std::vector<std::string> point_labels;  // written beside each dot when not empty
 };
 struct LinePlot {
   std::string title, x_label, y_label;
@@ -245,6 +253,12 @@ bool is_characteristic_sweep(const SweepPlan& plan);
 std::vector<LinePlot> characteristic_plots(const SweepResult& result);
 std::string characteristic_svg(const SweepResult& result);
 double kit_characteristic_tpr(double qp, double qn);
+// A setting swept on its own (the first axis, numeric, not the mass flow): TNR against TPR, one
+// line per algorithm (and the other axes' values) through the setting's values in order, each point
+// labelled with its value and drawn with its 95 % intervals: the trade-off a setting moves along.
+// write_sweep_outputs writes it as DIR/trade-off.svg.
+bool is_trade_off_sweep(const SweepPlan& plan);
+LinePlot trade_off_plot(const SweepResult& result);
 double kit_characteristic_tnr(double qp, double qn);
 
 // A colour per algorithm, the same in every figure.
