@@ -94,8 +94,9 @@ std::vector<LinePlot> characteristic_plots(const SweepResult& r) {
     p->x_label = "mass flow (g/s)";
     p->y_label = p == &tpr_plot ? "TPR = TP/(TP+FN)" : "TNR = TN/(TN+FP)";
     p->y_max = 1.0;
-    p->width_px = 900;
-    p->height_px = 420;
+    p->width_px = 1120;
+    p->height_px = 440;
+    p->legend_px = 250;
   }
   for (const auto& n : order) {
     tpr_plot.series.push_back(series[n].first);
@@ -126,8 +127,15 @@ std::vector<LinePlot> characteristic_plots(const SweepResult& r) {
   return {tpr_plot, tnr_plot};
 }
 
-std::string characteristic_svg(const SweepResult& r) {
-  const auto plots = characteristic_plots(r);
+std::string svg_plot_style() {
+  return "svg{font-family:system-ui,sans-serif;font-size:11px}svg .plot-title{font-weight:600;font-size:13px}"
+         "svg .tick{fill:#4a5568}svg .legend{fill:#1d2430}svg .plot-area{fill:#fbfcfd;stroke:#b8bfca}"
+         "svg .grid{stroke:#e3e7ec}svg .axis{stroke:#4a5568}";
+}
+
+std::string characteristic_svg(const SweepResult& r) { return standalone_svg(characteristic_plots(r)); }
+
+std::string standalone_svg(const std::vector<LinePlot>& plots) {
   int w = 0, h = 0;
   for (const auto& p : plots) {
     w = std::max(w, p.width_px);
@@ -135,8 +143,8 @@ std::string characteristic_svg(const SweepResult& r) {
   }
   std::ostringstream s;
   s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << w << "\" height=\"" << h << "\" viewBox=\"0 0 "
-    << w << " " << h << "\" font-family=\"sans-serif\" font-size=\"11\">\n"
-    << "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n";
+    << w << " " << h << "\" font-family=\"sans-serif\" font-size=\"11\">\n<style>" << svg_plot_style()
+    << "</style>\n<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n";
   int y = 0;
   for (const auto& p : plots) {
     std::string one = svg_line_plot(p);
@@ -186,8 +194,9 @@ LinePlot trade_off_plot(const SweepResult& r) {
   p.title = "Trade-off: TNR against TPR as " + plan.axes.front().key + " varies (labels: its value)";
   p.x_label = "TPR = TP/(TP+FN) (accept particles kept)";
   p.y_label = "TNR = TN/(TN+FP)";
-  p.width_px = 900;
-  p.height_px = 420;
+  p.width_px = 1000;
+  p.height_px = 440;
+  p.legend_px = 250;
   for (const auto& n : order) p.series.push_back(series[n]);
   return p;
 }

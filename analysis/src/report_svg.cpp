@@ -125,6 +125,7 @@ std::string svg_line_plot(const LinePlot& plot) {
   Frame f;
   f.w = plot.width_px;
   f.h = plot.height_px;
+  f.right = plot.legend_px;
   double xmin = std::numeric_limits<double>::infinity(), xmax = -xmin;
   double ymin = xmin, ymax = -xmin;
   for (const auto& s : plot.series)
@@ -167,7 +168,7 @@ std::string svg_line_plot(const LinePlot& plot) {
         if (std::isfinite(se.x[i]) && std::isfinite(se.hi[i])) poly << f1(f.px(se.x[i])) << "," << f1(f.py(se.hi[i])) << " ";
       for (size_t i = se.x.size(); i-- > 0;)
         if (std::isfinite(se.x[i]) && std::isfinite(se.lo[i])) poly << f1(f.px(se.x[i])) << "," << f1(f.py(se.lo[i])) << " ";
-      s << "<polygon class=\"band\" fill=\"" << se.colour << "\" fill-opacity=\"0.12\" stroke=\"none\" points=\""
+      s << "<polygon class=\"band\" fill=\"" << se.colour << "\" fill-opacity=\"0.08\" stroke=\"none\" points=\""
         << poly.str() << "\"/>\n";
     }
     std::ostringstream pts;

@@ -337,7 +337,7 @@ void write_sweep_outputs(const std::string& dir, const SweepResult& r) {
   if (is_characteristic_sweep(r.plan))
     io::write_file_atomic((fs::path(dir) / "characteristic-curves.svg").string(), characteristic_svg(r));
   if (is_trade_off_sweep(r.plan))
-    io::write_file_atomic((fs::path(dir) / "trade-off.svg").string(), svg_line_plot(trade_off_plot(r)));
+    io::write_file_atomic((fs::path(dir) / "trade-off.svg").string(), standalone_svg({trade_off_plot(r)}));
 }
 
 std::string sweep_html(const SweepResult& r) {
@@ -384,9 +384,9 @@ std::string sweep_html(const SweepResult& r) {
        "<style>body{font-family:system-ui,sans-serif;margin:24px;color:#1d2430;background:#f6f7f9}"
        "table{border-collapse:collapse;background:#fff}th,td{border:1px solid #d6dae1;padding:3px 8px;"
        "text-align:right}th{background:#eef1f5}svg.plot{background:#fff;border:1px solid #d6dae1;"
-       "font-size:11px;margin:6px 0}svg .plot-title{font-weight:600;font-size:13px}svg .tick{fill:#4a5568}"
-       "svg .plot-area{fill:#fbfcfd;stroke:#b8bfca}svg .grid{stroke:#e3e7ec}svg .axis{stroke:#4a5568}"
-       ".note{background:#fff3f0;border-left:4px solid #d55e00;padding:6px 10px}</style></head><body>\n"
+       "margin:6px 0}"
+    << svg_plot_style()
+    << ".note{background:#fff3f0;border-left:4px solid #d55e00;padding:6px 10px}</style></head><body>\n"
     << "<h1>Sweep of " << html_escape(fs::path(r.plan.scenario_path).filename().string()) << "</h1>\n<p>Axes: ";
   for (size_t k = 0; k < axes.size(); ++k) {
     h << (k ? "; " : "") << "<b>" << html_escape(axes[k].key) << "</b> = ";

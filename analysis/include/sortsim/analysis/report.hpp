@@ -242,8 +242,13 @@ struct LinePlot {
   std::optional<double> y_min, y_max;  // fixed axis range (default: from the data)
   std::vector<std::string> x_tick_labels;  // categorical x (x = 0, 1, ...) when not empty
   int width_px = 640, height_px = 360;
+  int legend_px = 170;  // room on the right for the legend
 };
 std::string svg_line_plot(const LinePlot& plot);
+// The CSS the plots' classes need (plot area, grid, axes, ticks, legend), for a page or an SVG file.
+std::string svg_plot_style();
+// Plots stacked in one self-contained SVG file (white background, its own style).
+std::string standalone_svg(const std::vector<LinePlot>& plots);
 
 // Characteristic curves: a sweep whose first axis is feeder.mass_flow (and, optionally, an axis
 // feeder.reject_fraction). TPR and TNR against mass flow in g/s, a line and 95 % band per algorithm
