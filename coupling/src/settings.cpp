@@ -93,8 +93,8 @@ JetSettings read_jet_settings(config::Section nozzle_array) {
       {"m", "Diameter of the incompressible inlet that carries the jet's thrust: the width of the "
             "real jet where particles cross it, ~12 mm from the exit (round jet: velocity "
             "half-width 0.094 x, Pope, Turbulent Flows, 2000, sec. 5.1, on both sides of the 2 mm "
-            "exit: 4.3 mm; 5 mm chosen). Wider jets blow the neighbours of a target (measured: 8 mm "
-            "lowers the demo's TPR by ~3 %). Raised to cells_across cells on coarser grids (with a "
+            "exit: 4.3 mm; 5 mm chosen). Demo, seeds 1-3: 5-7 mm sort alike; 8 mm (the same thrust, "
+            "slower) carries 0.055 fewer bricks over the splitter (docs/results.md). Raised to cells_across cells on coarser grids (with a "
             "warning); 0: cells_across cells.",
        Range::non_negative()});
   j.cells_across = s.get("cells_across", j.cells_across,
