@@ -213,12 +213,22 @@ RunData load_run(const RunRef& ref) {
   }
   if (!j.is_object() || !j.contains("counts") || !j["counts"].is_object())
     throw std::runtime_error(results_path + ": expected an object with \"counts\" (see run.hpp)");
-  const json& c = j["counts"];
-  r.counts.tp = json_count(c, "tp", results_path);
-  r.counts.fn = json_count(c, "fn", results_path);
-  r.counts.tn = json_count(c, "tn", results_path);
-  r.counts.fp = json_count(c, "fp", results_path);
-  r.counts.lost = json_count(c, "lost", results_path);
+  auto counts_of = [&](const json& c) {
+    Counts n;
+    n.tp = json_count(c, "tp", results_path);
+    n.fn = json_count(c, "fn", results_path);
+    n.tn = json_count(c, "tn", results_path);
+    n.fp = json_count(c, "fp", results_path);
+    n.lost = json_count(c, "lost", results_path);
+    return n;
+  };
+  r.counts = counts_of(j["counts"]);
+  if (j.contains("steady") && j["steady"].is_object() && j["steady"].contains("counts")) {
+    r.steady_counts = counts_of(j["steady"]["counts"]);
+    const json& w = j["steady"].value("window_s", json::array());
+    if (w.is_array() && w.size() == 2 && w[0].is_number() && w[1].is_number())
+      r.steady_window_s = {w[0].get<double>(), w[1].get<double>()};
+  }
   if (j.contains("simulated_s") && j["simulated_s"].is_number()) r.simulated_s = j["simulated_s"];
   if (j.contains("wall_s") && j["wall_s"].is_object() && j["wall_s"].contains("total") &&
       j["wall_s"]["total"].is_number())

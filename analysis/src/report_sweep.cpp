@@ -250,19 +250,10 @@ SweepResult gather_sweep(const std::string& dir, const SweepPlan& plan) {
     try {
       const RunData d = load_run({"", c.algorithm, c.seed, run.string()});
       // The steady part when the run counted one (output.steady_window), else the whole run.
-      const json j = json::parse(io::read_file((run / "results.json").string()));
-      if (j.contains("steady") && j["steady"].contains("counts")) {
-        const json& sc = j["steady"]["counts"];
-        Counts s;
-        s.tp = sc.at("tp").get<long long>();
-        s.fn = sc.at("fn").get<long long>();
-        s.tn = sc.at("tn").get<long long>();
-        s.fp = sc.at("fp").get<long long>();
-        s.lost = sc.at("lost").get<long long>();
-        row.counts += s;
-        const auto& w = j["steady"]["window_s"];
-        const std::string text = "[" + config::format_double(w.at(0).get<double>()) + ", " +
-                                 config::format_double(w.at(1).get<double>()) + "] s";
+      if (d.steady_counts) {
+        row.counts += *d.steady_counts;
+        const std::string text = "[" + config::format_double(d.steady_window_s[0]) + ", " +
+                                 config::format_double(d.steady_window_s[1]) + "] s";
         if (std::find(res.steady_windows.begin(), res.steady_windows.end(), text) == res.steady_windows.end())
           res.steady_windows.push_back(text);
         steady_cases++;

@@ -26,6 +26,7 @@
 #include <cstdint>
 #include <initializer_list>
 #include <map>
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -63,6 +64,9 @@ struct ParticleOutcome {
 struct RunData {
   RunRef ref;
   Counts counts;                 // from results.json
+  // results.json's `steady` part (output.steady_window), if the run counted one.
+  std::optional<Counts> steady_counts;
+  std::array<double, 2> steady_window_s{0.0, 0.0};
   double simulated_s = 0.0;
   double wall_total_s = 0.0;
   long long activations_issued = 0, activations_executed = 0, activations_blocked = 0;
