@@ -219,21 +219,32 @@ int FlowSolver::Impl::add_patch(const InletPatchSpec& spec_in) {
     if (!has_open_faces)
       throw std::invalid_argument("inlet patch '" + spec.name +
                                   "' inside the domain needs an outlet boundary for its air to leave");
-    // Volume patch: sample the exit disk, spread each sample trilinearly over cell centres.
+    // Volume patch: samples of a disk spread trilinearly over the cell centres. The trilinear
+    // spread keeps the jet's position to a fraction of a cell but widens it, by a variance of h^2/6
+    // per axis on average over where the exit lies in its cell (cells of width h); so the disk
+    // sampled is the exit's shrunk until the spread one has the exit's variance, R^2/4 per axis:
+    // R'^2 = R^2 - 2 h^2 / 3, a point where the cells are wider than that allows. Sampling the
+    // exit itself made the 5 mm jets 4.2 mm wide at half velocity on the 4 mm grid, where a free
+    // jet is 2.5 mm (validation machine_jet_reach).
     pd.info.kind = PatchKind::Volume;
-    double hmin = 1e300;
-    for (int d = 0; d < 3; ++d) hmin = std::min(hmin, grid.min_width(d));
+    double hmin = 1e300, h_exit = 0.0;
+    for (int d = 0; d < 3; ++d) {
+      hmin = std::min(hmin, grid.min_width(d));
+      h_exit = std::max(h_exit, ax[d].width(std::clamp(grid.locate(d, spec.centre[d]), 0, n[d] - 1)));
+    }
+    const double radius = 0.5 * spec.diameter;
+    const double spread_radius = std::sqrt(std::max(0.0, radius * radius - 2.0 / 3.0 * h_exit * h_exit));
     std::vector<std::pair<Vec3, double>> samples;  // point, area fraction
-    const int rings = static_cast<int>(std::ceil(spec.diameter / hmin));
+    const int rings = static_cast<int>(std::ceil(2.0 * spread_radius / hmin));
     if (rings <= 1) {
       samples.push_back({spec.centre, 1.0});
     } else {
       Vec3 t1 = spec.direction.unitOrthogonal(), t2 = spec.direction.cross(t1);
       for (int r = 0; r < rings; ++r) {
-        const double r0 = 0.5 * spec.diameter * r / rings, r1 = 0.5 * spec.diameter * (r + 1) / rings;
+        const double r0 = spread_radius * r / rings, r1 = spread_radius * (r + 1) / rings;
         const double rm = 0.5 * (r0 + r1);
         const int nphi = std::max(1, static_cast<int>(std::ceil(2.0 * M_PI * rm / (0.5 * hmin))));
-        const double frac = (r1 * r1 - r0 * r0) / (0.25 * spec.diameter * spec.diameter) / nphi;
+        const double frac = (r1 * r1 - r0 * r0) / (spread_radius * spread_radius) / nphi;
         for (int q = 0; q < nphi; ++q) {
           const double phi = 2.0 * M_PI * (q + 0.5) / nphi;
           samples.push_back({spec.centre + rm * (std::cos(phi) * t1 + std::sin(phi) * t2), frac});

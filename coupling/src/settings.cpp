@@ -99,8 +99,9 @@ JetSettings read_jet_settings(config::Section nozzle_array) {
        Range::non_negative()});
   j.cells_across = s.get("cells_across", j.cells_across,
                          {"", "Fewest cells across the effective inlet (1.25: the 5 mm jet on the 4 mm grid; the "
-                               "volume source spreads its momentum over the cells it overlaps, and "
-                               "validation machine_jet_grid_check compares the lift with a 2 mm grid).",
+                               "volume source spreads its momentum over the cells around the exit "
+                               "with the exit's own width, validation machine_jet_reach compares it "
+                               "with a free jet and machine_jet_grid_check the lift with a 2 mm grid).",
                           Range::at_least(1.0)});
   j.ambient_pressure = s.get("ambient_pressure", j.ambient_pressure,
                              {"Pa", "Pressure the jet exhausts into.", Range::positive()});

@@ -173,15 +173,14 @@ Flight fly(const Shot& shot) {
   return out;
 }
 
-JetProfile jet_profile(double cell) {
-  Rig rig(cell, 0.0, 1900.0);
+JetProfile jet_profile(double cell, double courant) {
+  Rig rig(cell, courant, 1900.0);
   rig.start();
   const Machine& m = rig.machine;
   const auto& n = m.nozzles()[rig.centre];
-  // Open from the start for longer than it is looked at; sampled once the jet is steady where the
-  // particles cross it (the valve is fully open after ~3 ms, the jet front crosses the box in <1 ms).
+  // Open from the start for longer than it is looked at (the valve is fully open after ~3 ms, the
+  // jet front crosses the box in <1 ms).
   rig.controller->command({rig.centre - rig.first, 0.0, 0.05}, 0.0);
-  while (rig.world.time() < 0.012) rig.sim->step();
   JetProfile p;
   // The incompressible jet carries the choked nozzle's momentum flux over an effective exit: its
   // diameter is the one the free jet's similarity laws take (the momentum diameter).
@@ -189,10 +188,22 @@ JetProfile jet_profile(double cell) {
   const double x_c = m.jet_crossing_x();
   p.distance = (x_c - n.exit.x()) / n.direction.x();
   const Vec3 axis_point = n.exit + p.distance * n.direction;
-  for (double off = -0.0125; off <= 0.0125 + 1e-12; off += 2.5e-4) {
-    p.offset.push_back(off);
-    p.speed.push_back(rig.air->velocity_at(axis_point + Vec3(0, off, 0)).dot(n.direction));
+  for (double off = -0.0125; off <= 0.0125 + 1e-12; off += 2.5e-4) p.offset.push_back(off);
+  p.speed.assign(p.offset.size(), 0.0);
+  // The free jet's laws are for the mean velocity: averaged over the last 6 ms of a 12 ms opening,
+  // weighted by the air steps' lengths (the jet's shear layer sheds eddies of a few ms).
+  constexpr double t_end = 0.012, t_from = 0.006;
+  double weight = 0.0;
+  while (rig.world.time() < t_end) {
+    const double t0 = rig.world.time();
+    rig.sim->step();
+    const double w = rig.world.time() - std::max(t0, t_from);
+    if (w <= 0.0) continue;
+    for (std::size_t i = 0; i < p.offset.size(); ++i)
+      p.speed[i] += w * rig.air->velocity_at(axis_point + Vec3(0, p.offset[i], 0)).dot(n.direction);
+    weight += w;
   }
+  for (auto& v : p.speed) v /= weight;
   return p;
 }
 

@@ -19,6 +19,9 @@ inline constexpr const char* kNozzleLine = "sorter:\n  nozzle_array: {x: 0.035}\
 // Where the lift is read: past the jets (they end near x = 0.05), before the splitter (x = 0.12),
 // which an unblown particle never passes (it meets the plate 58 mm below the tip).
 inline constexpr double kProbeX = 0.09;
+// The air's Courant number and the jets' in the paper's scenarios (scenarios/s1.yaml, s2.yaml:
+// air.time_step.cfl and coupling.jet_courant).
+inline constexpr double kScenarioCourant = 4.5;
 
 std::string num(double x);  // "%.4g"
 
@@ -65,14 +68,14 @@ inline Flight fly(double d, bool fire, double cell, double y_offset = 0.0, int s
 }
 std::string describe(const Flight& f, double d);
 
-// The jet of the centre nozzle, open and steady (no particle), sampled across the belt (y) through
-// its axis where a particle leaving the belt crosses it: offsets from the axis (m) and the velocity
-// along the jet axis there (m/s).
+// The jet of the centre nozzle, open (no particle), sampled across the belt (y) through its axis
+// where a particle leaving the belt crosses it: offsets from the axis (m) and the mean velocity
+// along the jet axis there (m/s), on air cells of `cell` stepped at `courant` (0: the defaults).
 struct JetProfile {
   double distance = 0.0;  // m along the axis from the exit to the crossing point
   double diameter = 0.0;  // m, the effective (momentum-equivalent) jet's exit diameter
   std::vector<double> offset, speed;
 };
-JetProfile jet_profile(double cell);
+JetProfile jet_profile(double cell, double courant = 0.0);
 
 }  // namespace sortsim::sorter::shot

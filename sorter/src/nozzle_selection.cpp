@@ -13,6 +13,11 @@ using config::Range;
 NozzleRules read_nozzle_rules(config::Section s, const std::string& default_rule) {
   NozzleRules r;
   r.rule = default_rule;
+  return read_nozzle_rules(s, r);
+}
+
+NozzleRules read_nozzle_rules(config::Section s, const NozzleRules& defaults) {
+  NozzleRules r = defaults;
   r.rule = s.choice("rule", r.rule, NozzleRuleRegistry::names(),
                     {"", "Which nozzles fire for a predicted particle and for how long (the rules are "
                          "listed under Names chosen in scenarios)."});

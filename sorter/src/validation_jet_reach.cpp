@@ -5,9 +5,9 @@
 // (1900 kg/m^3) of 4, 6 and 8 mm passing 0-12.5 mm to its side. The reach is the lateral offset
 // beyond which the particle is no longer carried, found by bisection to 0.8 mm on the scenarios'
 // 4 mm air grid and on a 2 mm grid; the two must agree within 30 %, as the lift does
-// (machine_jet_grid_check).
+// (machine_jet_grid_check). The air and the jets are stepped as in the scenarios (Courant 4.5).
 //
-// The jet's half-velocity radius r_1/2 across the belt where a particle leaving the belt crosses it
+// The jet's mean half-velocity radius r_1/2 across the belt where a particle leaving the belt crosses it
 // (about 2.3 diameters of the effective, momentum-equivalent exit from it) is compared with a round
 // free jet: r_1/2 = S (s - s0) with
 // spreading rate S = 0.094 and virtual origin s0 = 4 d (Hussein, Capp & George 1994, J. Fluid Mech.
@@ -40,6 +40,7 @@ bool carried(double d, double cell, double offset) {
   s.y_offset = offset;
   s.single_nozzle = true;
   s.density = kSandLimeDensity;
+  s.courant = kScenarioCourant;
   return fly(s).hopper == Machine::reject_hopper;
 }
 
@@ -107,7 +108,7 @@ std::vector<validation::Result> jet_reach() {
             "); nozzle pitch 5 mm"));
   }
   for (const double cell : {0.004, 0.002}) {
-    const JetProfile p = jet_profile(cell);
+    const JetProfile p = jet_profile(cell, kScenarioCourant);
     double on_axis = 0.0;
     const double r_half = half_velocity_radius(p, on_axis);
     const double S = 0.094, s0 = 4.0 * p.diameter;
@@ -120,9 +121,11 @@ std::vector<validation::Result> jet_reach() {
         "m", 0.0,
         "across the belt through the jet axis, " + num(p.distance * 1e3) + " mm (" +
             num(p.distance / p.diameter) + " d) from the exit where a particle leaving the belt "
-            "crosses it, the valve open 12 ms: speed along the axis " + num(on_axis) + " m/s on it, "
+            "crosses it, mean of 6-12 ms after the valve opened: speed along the axis " + num(on_axis) +
+            " m/s on it, "
             "half of it at " + num(r_half * 1e3) + " mm; exit diameter " + num(p.diameter * 1e3) +
-            " mm (the effective, momentum-equivalent jet), air cells " + num(cell * 1e3) + " mm"));
+            " mm (the effective, momentum-equivalent jet), air cells " + num(cell * 1e3) +
+            " mm, air and jets at Courant " + num(kScenarioCourant) + " as in the scenarios"));
   }
   return out;
 }

@@ -27,6 +27,8 @@ set(fuzz_bin ${CMAKE_CURRENT_BINARY_DIR}/fuzz_scenario)
 set(fuzz_sources
     ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_scenario.cpp
     ${CMAKE_SOURCE_DIR}/core/src/config.cpp
+    ${CMAKE_SOURCE_DIR}/core/src/config_documenter.cpp
+    ${CMAKE_SOURCE_DIR}/core/src/config_scenario.cpp
     ${CMAKE_SOURCE_DIR}/core/src/config_tree.cpp
     ${CMAKE_SOURCE_DIR}/core/src/geometry.cpp
     ${CMAKE_SOURCE_DIR}/sorter/src/machine.cpp)

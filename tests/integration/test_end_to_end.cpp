@@ -211,8 +211,8 @@ namespace {
 // A checkpoint of format 2 (before the wall times were kept in it) is refused by name, not misread.
 TEST(IntegrationResume, CheckpointOfAnOlderFormatIsRefusedWithItsVersion) {
   // 2: before the wall times were kept; 3: before the air's pressure history; 4: before the
-  // algorithm loop's held commands.
-  for (const int format : {2, 3, 4}) {
+  // algorithm loop's held commands; 5: before the jet source of the exit's width.
+  for (const int format : {2, 3, 4, 5}) {
     const fs::path dir = scratch("old_format_" + std::to_string(format));
     fs::create_directories(dir / "checkpoint");
     fs::copy_file(kSource + "/scenarios/s1.yaml", dir / "scenario.resolved.yaml");

@@ -3,6 +3,8 @@
 // state at the nozzle line, at the right time; accept particles get none.
 #include "stream_check.hpp"
 
+#include "sortsim/coupling/nozzle_array.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -170,10 +172,12 @@ TEST(SorterAlgorithms, IdealNeverFiresAtAcceptParticlesAndBlowsEachBrickMinimall
   for (const auto& d : all) (ctx.class_eject[d.class_index] ? reject : accept).push_back(d);
   ASSERT_GT(accept.size(), 10u);
   ASSERT_GT(reject.size(), 10u);
-  auto a = make("ideal", ctx);
+  // A reach table of its own, so that the check does not follow the measured defaults.
+  const std::string table = "algorithm:\n  ideal:\n    nozzle_rules:\n      reach: [0.0035, 0.002, 0.0]\n";
+  auto a = make("ideal", ctx, table);
   ASSERT_TRUE(a->needs_truth());
   EXPECT_TRUE(run_frames(*a, accept, g, 0, 170).activations.empty());
-  auto b = make("ideal", ctx);
+  auto b = make("ideal", ctx, table);
   const auto run = run_frames(*b, reject, g, 0, 170);
   NozzleRules rules;
   rules.rule = "reach";
@@ -204,6 +208,42 @@ TEST(SorterAlgorithms, IdealNeverFiresAtAcceptParticlesAndBlowsEachBrickMinimall
   }
   EXPECT_EQ(matched, run.activations.size());
   EXPECT_GT(two, 0);  // the neighbour does fire where the nearest alone does not reach
+}
+
+// Two bricks on one nozzle whose windows are 2 ms apart: under the paper's blocking rule (3.5 ms)
+// the controller drops the second window of a plain plan; `ideal`, told the blocking time, starts it
+// inside the first, so that the valve stays open for both and nothing is dropped.
+TEST(SorterAlgorithms, IdealPlansAroundTheValvesBlocking) {
+  const Machine m = test::default_machine();
+  const ImageGeometry g = test::camera_image(m);
+  const double y = m.nozzles()[17].y, d = 0.005, v = 1.1;
+  const NozzleRules rules;  // margin 2 ms: each window d / v + 2 ms
+  const double window = d / v + rules.margin, gap = 0.002;
+  std::vector<test::MovingDisc> discs(2);
+  for (int i = 0; i < 2; ++i) {
+    discs[i].id = i;
+    discs[i].class_index = 0;  // brick
+    discs[i].diameter = d;
+    discs[i].vx = v;
+    discs[i].y0 = y;
+    discs[i].x0 = m.fov_start_x() + 0.01 - i * (window + gap) * v;
+  }
+  auto blocked_of = [&](double blocking_time, long long& merged) {
+    auto ctx = test::context(m, g, kFrameInterval);
+    ctx.blocking_time = blocking_time;
+    auto a = make("ideal", ctx);
+    const auto run = run_frames(*a, discs, g, 0, 80);
+    EXPECT_EQ(run.activations.size(), 2u);
+    coupling::NozzleController controller(static_cast<int>(m.nozzles().size()), coupling::ValveSettings{});
+    for (const auto& act : run.activations) controller.command({act.nozzle, act.start_time, act.duration}, 0.0);
+    merged = controller.counts().merged;
+    return controller.counts().blocked;
+  };
+  long long merged = 0;
+  EXPECT_EQ(blocked_of(0.0, merged), 1);  // not planned: the second brick's window is dropped
+  EXPECT_EQ(merged, 0);
+  EXPECT_EQ(blocked_of(coupling::ValveSettings{}.blocking_time, merged), 0);
+  EXPECT_EQ(merged, 1);  // joined to the first: the valve open across the gap
 }
 
 // Predictive tracking on rendered discs: nozzles exact; start within 0.5 ms (0.55 mm of belt

@@ -57,6 +57,12 @@ struct AlgorithmContext {
   std::string scenario_dir;     // folder of the scenario file (relative model paths resolve here)
   std::vector<bool> class_eject;  // per particle class: to be ejected
   std::vector<std::string> class_names;
+  // The valves' blocking (sorter.nozzle_array.valve), for an algorithm that plans around it: a
+  // command within blocking_time of another activation of its nozzle is dropped unless it overlaps
+  // it (then the two are joined); with overlap_joins false (command_rule drop) overlapping ones are
+  // dropped too. 0: no blocking.
+  double blocking_time = 0.0;  // s
+  bool overlap_joins = true;
 };
 
 class SortingAlgorithm {

@@ -40,16 +40,19 @@ struct NozzleRules {
   double margin = 2.0e-3;          // s          (extent, reach)
   // reach: how far to the side of a firing nozzle a particle of this width is still carried
   // (machine_jet_reach in `sortsim validate coupling`), interpolated in the width.
-  // Measured 2026-12-22 on the 4 mm grid: 3.5, 2.0 and 0 mm (one nozzle does not carry an 8 mm
-  // sand-lime particle even on its axis; on a 2 mm grid 3.5, 2.7 and 2.7 mm).
+  // Measured 2026-12-23 on the 4 mm grid at the scenarios' Courant 4.5, with the jet source of the
+  // exit's own width: 2.7, 2.7 and 0 mm (one nozzle does not carry an 8 mm sand-lime particle even
+  // on its axis; on a 2 mm grid 3.5, 2.7 and 2.7 mm). Bisection to 0.8 mm.
   std::vector<double> reach_widths = {0.004, 0.006, 0.008};  // m
-  std::vector<double> reach = {0.0035, 0.0020, 0.0};         // m
+  std::vector<double> reach = {0.0027, 0.0027, 0.0};         // m
   double lead_time = 1.2e-3;       // s: the default valve's opening delay + half its rise
 };
 
 // Reads `<s>.rule` (default `default_rule`) and every rule's keys (all are valid whichever rule is
 // chosen).
 NozzleRules read_nozzle_rules(config::Section s, const std::string& default_rule = "kit");
+// The same, from other defaults (an algorithm's own: `defaults.rule` and its values).
+NozzleRules read_nozzle_rules(config::Section s, const NozzleRules& defaults);
 
 // Where a valve window's centre lies relative to the predicted arrival of the particle's centre at
 // the nozzle line (s): later by the jets' forward lean (the particle meets the blast at
