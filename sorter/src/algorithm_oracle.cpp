@@ -26,12 +26,6 @@ struct OracleSettings {
   bool plan_blocking = false;    // ideal: bridge gaps shorter than the blocking time
 };
 
-NozzleRules kit_rules() {
-  NozzleRules r;
-  r.rule = "kit";
-  return r;
-}
-
 // ideal's defaults: rule reach with the reach a particle has in the stream rather than alone. With
 // the lone particle's (2.7 mm for 4-6 mm wide, machine_jet_reach) 0.09 of the bricks stayed on the
 // belt at S2; 1 mm is the smallest TNR >= 0.99 on each of S2's seeds 1-3 (0.5 s of feed: TNR
@@ -92,7 +86,7 @@ class Oracle final : public SortingAlgorithm {
       const std::size_t before = out.size();
       append_activations(*ctx_.machine, s_.rules, np, frame.time, out, nozzles_);
       if (out.size() > before) ++fired_;
-      if (s_.plan_blocking) plan_blocking(out, before);
+      if (s_.plan_blocking) bridge_blocked_windows(out, before);
     }
     std::sort(upstream_now_.begin(), upstream_now_.end());
     upstream_before_.swap(upstream_now_);
@@ -142,13 +136,12 @@ class Oracle final : public SortingAlgorithm {
   // The windows out[from...] of one particle: one that would reopen its nozzle within the blocking
   // time after the last window on it starts 0.1 ms inside that window (the controller joins
   // overlapping commands); under command_rule drop, which drops those too, nothing is bridged.
-  void plan_blocking(std::vector<Activation>& out, std::size_t from) {
+  void bridge_blocked_windows(std::vector<Activation>& out, std::size_t from) {
     const double blocking = ctx_.blocking_time;
     if (!(blocking > 0.0) || !ctx_.overlap_joins) return;
     constexpr double overlap = 1e-4;  // s
     for (std::size_t i = from; i < out.size(); ++i) {
       Activation& a = out[i];
-      if (a.nozzle < 0) continue;
       if (static_cast<std::size_t>(a.nozzle) >= last_end_.size()) last_end_.resize(a.nozzle + 1, -1e30);
       double& last = last_end_[a.nozzle];
       const double end = a.start_time + a.duration;
@@ -166,9 +159,9 @@ const bool registered =
     AlgorithmRegistry::add(
         {"oracle", "the tracking's nozzle rules (kit) fed with the true particle states", "",
          [](const AlgorithmContext& ctx, config::Section s) -> std::unique_ptr<SortingAlgorithm> {
-           return std::make_unique<Oracle>(ctx, read_oracle(s, kit_rules(), false));
+           return std::make_unique<Oracle>(ctx, read_oracle(s, NozzleRules{}, false));
          },
-         [](config::Section s) { read_oracle(s, kit_rules(), false); }}) &&
+         [](config::Section s) { read_oracle(s, NozzleRules{}, false); }}) &&
     // The same true states, with the nozzle rule of a lone particle: the fewest nozzles whose jets
     // carry it, for its own passage, planned around the valves' blocking (what any algorithm could
     // ask of these jets and valves).
