@@ -67,7 +67,12 @@ air:                      # the air around the nozzle array and the flight to th
     cell_size: 0.004      # m: 33 x 48 x 26 cells; the 8 mm jets are two cells across
   convection: semi_lagrangian   # unconditionally stable: the air step follows the coupling interval
   time_step:
-    cfl: 4.5              # semi-Lagrangian: stable at any Courant number; the same as jet_courant
+    cfl: 13.5             # semi-Lagrangian: stable at any Courant number; the same as jet_courant
+    advection_cfl: 4.5    # ... but convected in sub-steps of Courant 4.5 (three per jet step), the jets'
+                          # sources in each: the jet keeps its core (half-velocity radius 2.6 mm against
+                          # 2.8 mm at one step of 4.5, and 3.5 mm at one step of 9), for about half the
+                          # cost of three steps (docs/results.md)
+    max: 0.005            # s: only while the air is idle (coupling.idle_interval)
   pressure:
     tolerance: 1.0e-5     # largest |div u| h / U_ref after the projection: 1.3 mm/s of velocity error at
                           # the jets' 127 m/s; every particle meets the same fate as with tighter
@@ -87,10 +92,12 @@ air:                      # the air around the nozzle array and the flight to th
 
 coupling:
   drag_model: gidaspow    # dilute stream: Wen-Yu / Schiller-Naumann (void fraction > 0.8)
-  jet_courant: 4.5        # air steps while a jet blows: the jet crosses 4.5 cells per step, i.e. 14 DEM
-                          # steps (the interval is a whole number of them: 4.0 gave 12, so 3.8 cells).
-                          # Fewer air steps than 4.0 with the same sorting; 8 is faster still but its
-                          # stronger lift blows more neighbours (docs/results.md): not taken
+  jet_courant: 13.5       # air steps while a jet blows: the jet crosses 13.5 cells per step (42 DEM
+                          # steps), in three convection sub-steps of 4.5 (air.time_step.advection_cfl).
+                          # One step of 8 without sub-steps widened the jet and blew more neighbours
+                          # (docs/results.md)
+  idle_interval: 0.005    # s: while no particle is in the air's domain and no valve is about to open
+                          # (the start of a run, gaps in a thin feed) the air only answers the belt
 
 camera:
   resolution_px: [408, 293]  # 0.44 mm/px over 180 x 129 mm (derived; paper: 408 px across)

@@ -147,6 +147,22 @@ double FlowSolver::Impl::stable_dt() const {
   return rate > 0.0 ? 1.0 / rate : std::numeric_limits<double>::infinity();
 }
 
+// Sub-steps of the convection: the step's Courant number over air.time_step.advection_cfl, with the
+// blowing volume patches counted at their exit speed (the field does not show a jet yet in the step
+// that opens it).
+int FlowSolver::Impl::advection_substeps(double dt) const {
+  const double limit = settings.time.advection_cfl;
+  if (!(limit > 0.0)) return 1;
+  double rate = 0.0;
+  max_rate(&rate, nullptr);
+  double hmin = 1e300;
+  for (int d = 0; d < 3; ++d) hmin = std::min(hmin, grid.min_width(d));
+  for (const auto& pd : patches)
+    if (pd.info.kind == PatchKind::Volume && pd.velocity > 0.0) rate = std::max(rate, pd.velocity / hmin);
+  const double courant = rate * dt;
+  return std::max(1, static_cast<int>(std::ceil(courant / limit * (1.0 - 1e-9))));
+}
+
 double FlowSolver::Impl::next_dt() const {
   const auto& tc = settings.time;
   if (!tc.adaptive) return tc.fixed_dt;
@@ -187,13 +203,32 @@ void FlowSolver::Impl::do_step(double dt) {
   for (const auto& pd : patches) u_ref = std::max(u_ref, std::fabs(pd.velocity));
   u_ref = std::max(u_ref, 1e-30);
   const auto t_momentum = std::chrono::steady_clock::now();
-  advection->advect(*this, dt, ustar);
-  add_diffusion_and_sources(dt, ustar, !implicit);
+  const int substeps = advection_substeps(dt);
+  stats.advection_substeps = substeps;
+  if (substeps == 1) {
+    advection->advect(*this, dt, ustar);
+    add_diffusion_and_sources(dt, ustar, !implicit);
+  } else {
+    // Each sub-step convects the last one's field and blows the jets into it; diffusion and the
+    // sources of the step then act on the field the step started from.
+    u_start = u;
+    const double h = dt / substeps;
+    for (int k = 0; k < substeps; ++k) {
+      advection->advect(*this, h, ustar);
+      apply_patch_sources(h, ustar);
+      if (k + 1 < substeps) {
+        std::swap(u, ustar);
+        fill_ghosts(u);
+      }
+    }
+    std::swap(u, u_start);
+    add_diffusion_and_sources(dt, ustar, !implicit);
+  }
   if (implicit) {
     implicit->solve(*this, dt, u_ref, ustar);
     stats.diffusion_iterations = implicit->iterations;
   }
-  apply_patch_sources(dt, ustar);
+  if (substeps == 1) apply_patch_sources(dt, ustar);
   // Outlets: the predicted boundary velocity continues the interior one (zero gradient).
   for (int a = 0; a < 3; ++a) {
     const int n = lay.n[a];

@@ -56,9 +56,10 @@ void FlowSolver::Impl::after_step_output() {
   const int every = std::max(1, settings.output.log_every_steps);
   if (log.open() && step_count % every == 0) {
     char line[256];
-    std::snprintf(line, sizeof line, "%ld,%.9g,%.6g,%.4g,%.6g,%d,%.3g,%.3g,%.4g", stats.step, stats.time,
-                  stats.dt, stats.cfl, stats.max_velocity, stats.pressure_iterations,
-                  stats.pressure_residual, stats.divergence, stats.wall_seconds);
+    std::snprintf(line, sizeof line, "%ld,%.9g,%.6g,%.4g,%.6g,%d,%.3g,%.3g,%.4g,%d,%.4g,%.4g", stats.step,
+                  stats.time, stats.dt, stats.cfl, stats.max_velocity, stats.pressure_iterations,
+                  stats.pressure_residual, stats.divergence, stats.wall_seconds, stats.advection_substeps,
+                  stats.seconds_momentum, stats.seconds_pressure);
     log.line(line);
   }
   const double interval = settings.output.interval;
@@ -80,7 +81,8 @@ void FlowSolver::set_output_folder(const std::string& folder) {
   const bool resume = s.step_count > 0;
   s.log = io::LineLog(folder + "/air_log.csv", resume);
   if (!resume)
-    s.log.line("step,time_s,dt_s,cfl,max_velocity_m_s,pressure_iterations,pressure_residual,divergence,wall_s");
+    s.log.line("step,time_s,dt_s,cfl,max_velocity_m_s,pressure_iterations,pressure_residual,divergence,wall_s,"
+               "advection_substeps,momentum_s,pressure_s");
   if (!resume && s.settings.output.interval > 0.0) {
     s.next_output_time = s.time;
     char name[64];

@@ -122,6 +122,14 @@ Settings read_settings(config::Section root) {
                                   {"", "Fraction of the explicit-diffusion stability limit the adaptive step uses.",
                                    Range{0.0, 1.0, true, false}});
   st.time.max_dt = ts.get("max", 1e-3, {"s", "Largest adaptive time step.", Range::positive()});
+  st.time.advection_cfl = ts.get(
+      "advection_cfl", 0.0,
+      {"", "Largest Courant number of one convection sub-step (0: no sub-steps). A step above it convects "
+           "in ceil(Courant / advection_cfl) sub-steps, with the inlet patches' sources in each, and "
+           "projects the pressure once: the cost of a step stays near that of one, while the jets keep the "
+           "resolution in time of the sub-step (semi-Lagrangian convection loses a jet's core when a step "
+           "carries it past its own source).",
+       Range::non_negative()});
   if (!air.documenting() && AdvectionRegistry::contains(st.convection)) {
     const auto scheme = AdvectionRegistry::create(st.convection);
     ts.check(st.time.cfl <= scheme->cfl_limit(), "cfl",

@@ -91,6 +91,7 @@ struct FlowSolver::Impl {
 
   // Staggered fields (padded layout) and scratch of the same shape.
   VelocityField u, ustar, scratch_lo, scratch_hi;
+  VelocityField u_start;  // the field at the start of a step convected in sub-steps
   std::vector<double> p;
   // The pressure of the step before and that step's length: the solve starts from the linear
   // extrapolation p^n + (dt / dt_prev) (p^n - p^{n-1}). dt_prev = 0: no history (first step, or
@@ -187,6 +188,7 @@ struct FlowSolver::Impl {
   }
   double stable_dt() const;
   double next_dt() const;
+  int advection_substeps(double dt) const;
   void do_step(double dt);
   // output.cpp
   void write_vtk(const std::string& path) const;

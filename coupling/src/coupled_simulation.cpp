@@ -49,13 +49,23 @@ void CoupledSimulation::Impl::start_interval() {
   const double t = world.time(), dt_dem = world.time_step();
   controller.retire(t);
   double dt = settings.max_interval;
+  const double air_dt = air ? air->next_time_step() : 0.0;
+  const bool jets = air && full_jet.velocity > 0.0;
+  bool blowing = false;
   if (air) {
-    dt = std::min(dt, air->next_time_step());
-    if (full_jet.velocity > 0.0 && jet_active_within(t, t + dt))
+    dt = std::min(dt, air_dt);
+    if (jets && jet_active_within(t, t + dt)) {
       dt = std::min(dt, settings.jet_courant * min_cell / full_jet.velocity);
+      blowing = true;
+    }
   }
   evaluate_forces();
   if (air && air->steps() == 0 && !coupled.empty()) initial_void_fraction();
+  // Idle air (no particle in it, no jet): longer intervals, as long as no valve opens within one.
+  if (air && !blowing && coupled.empty() && settings.idle_interval > dt) {
+    const double idle = std::min(settings.idle_interval, air_dt);
+    if (idle > dt && !(jets && jet_active_within(t, t + idle))) dt = idle;
+  }
   double fastest = 0.0;
   for (std::size_t i = 0; i < rate.size(); ++i) fastest = std::max({fastest, rate[i], air_rate[i]});
   if (fastest > 0.0) dt = std::min(dt, settings.response_fraction / fastest);

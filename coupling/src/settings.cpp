@@ -57,6 +57,12 @@ Settings read_settings(config::Section root) {
       "max_interval", s.max_interval,
       {"s", "Longest coupling interval (= air step), a whole number of DEM steps.",
        Range::positive()});
+  s.idle_interval = c.get(
+      "idle_interval", s.idle_interval,
+      {"s", "Longest coupling interval while no particle is in the air's domain and no valve is open "
+            "or about to open (0: max_interval). The air then only answers its boundaries, slowly; the "
+            "air's own adaptive limit (air.time_step.max) still applies.",
+       Range::non_negative()});
   s.response_fraction = c.get(
       "response_fraction", s.response_fraction,
       {"", "The interval stays below this fraction of the shortest drag response time, of a "

@@ -50,7 +50,7 @@ void World::Impl::compute_forces(bool kick) {
   std::fill(thread_contacts.begin(), thread_contacts.end(), 0);
   double t_pair = 0.0, t_wall = 0.0;
 
-  run_parallel(P, [&](int tid, int nth) {
+  run_parallel(team(), [&](int tid, int nth) {
     const double t0 = omp_get_wtime();
     for (int t = tid; t < P; t += nth) {
       const int a = static_cast<int>(static_cast<long>(ns) * t / P);

@@ -21,9 +21,9 @@ namespace {
 inline void rotate_about(int k, double h, Eigen::Quaterniond& q, Vec3& Lb, const Vec3& I) {
   const double phi = h * Lb[k] / I[k];
   if (phi == 0.0) return;
-  double s, c, sh, ch;
-  sincos_small(phi, s, c);
+  double sh, ch;
   sincos_small(0.5 * phi, sh, ch);
+  const double s = 2.0 * sh * ch, c = (ch - sh) * (ch + sh);  // the full angle from the half
   const int a = (k + 1) % 3, b = (k + 2) % 3;
   const double la = Lb[a], lb = Lb[b];
   Lb[a] = c * la + s * lb;
@@ -45,7 +45,7 @@ void World::Impl::first_half() {
   const double limit2 = 0.25 * settings.skin * settings.skin;
   std::vector<double>& worst_of = thread_worst;
   worst_of.assign(threads, 0.0);
-  run_parallel(threads, [&](int tid, int nth) {
+  run_parallel(team(), [&](int tid, int nth) {
   double worst = 0.0;
   for (int i = static_cast<int>(static_cast<long>(np) * tid / nth),
            end = static_cast<int>(static_cast<long>(np) * (tid + 1) / nth);

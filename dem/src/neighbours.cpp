@@ -238,7 +238,7 @@ void World::Impl::rebuild() {
   n.thread_counts.resize(P);
   std::vector<std::vector<int>> thread_wall(P), thread_wall_counts(P);
   const bool rolling_history = rolling && rolling->has_history();
-  run_parallel(P, [&](int tid, int nth) {
+  run_parallel(team(), [&](int tid, int nth) {
     for (int t = tid; t < P; t += nth) {
       const int i0 = static_cast<int>(static_cast<long>(ns) * t / P);
       const int i1 = static_cast<int>(static_cast<long>(ns) * (t + 1) / P);
@@ -319,7 +319,7 @@ void World::Impl::rebuild() {
   n.wall_hist.resize(3 * nwall);
   n.wall_roll.resize(rolling_history ? 3 * nwall : 0);
   n.wall_contact.resize(nwall);
-  run_parallel(P, [&](int tid, int nth) {
+  run_parallel(team(), [&](int tid, int nth) {
     for (int t = tid; t < P; t += nth) {
       const int i0 = static_cast<int>(static_cast<long>(ns) * t / P);
       const int i1 = static_cast<int>(static_cast<long>(ns) * (t + 1) / P);

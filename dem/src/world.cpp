@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 
+
 namespace sortsim::dem {
 
 using Clock = std::chrono::steady_clock;
@@ -332,7 +333,7 @@ SphereState World::sphere(std::size_t k) const {
 void World::spheres(std::vector<SphereState>& out) const {
   out.resize(impl_->s.size());
   const long n = static_cast<long>(out.size());
-  run_parallel(impl_->threads, [&](int tid, int nth) {
+  run_parallel(impl_->team(), [&](int tid, int nth) {
     for (long k = n * tid / nth; k < n * (tid + 1) / nth; ++k) out[k] = sphere(k);
   });
 }

@@ -124,6 +124,12 @@ struct World::Impl {
   Settings settings;
   std::uint64_t seed = 0;
   int threads = 1;
+  // The team that runs a parallel pass: all threads only from this many spheres on. The work stays
+  // split into `threads` parts whatever the team, so the results do not change. Measured on two
+  // threads: S1's belt (at most 1,110 spheres) ran its DEM 5 % faster on one thread, S2's (up to
+  // ~3,200) 1.46x faster on two.
+  long parallel_spheres = 1500;
+  int team() const { return static_cast<long>(s.pos.size()) >= parallel_spheres ? threads : 1; }
   double dt = 0.0;
   Vec3 gravity = Vec3::Zero();
   std::unique_ptr<detail::ContactModel> model;
@@ -202,12 +208,15 @@ void run_parallel(int threads, F&& body) {
   body(omp_get_thread_num(), omp_get_num_threads());
 }
 
-// Small-angle-safe sine and cosine (series below 1e-2 rad: exact to double precision).
+// Small-angle-safe sine and cosine (series below 1e-2 rad: exact to double precision). The series
+// multiplies by the reciprocals: its six divisions were a quarter of the integration's time.
 inline void sincos_small(double x, double& s, double& c) {
   if (std::fabs(x) < 1e-2) {
+    constexpr double k2 = 1.0 / 2.0, k6 = 1.0 / 6.0, k12 = 1.0 / 12.0, k20 = 1.0 / 20.0, k30 = 1.0 / 30.0,
+                     k42 = 1.0 / 42.0;
     const double x2 = x * x;
-    s = x * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0)));
-    c = 1.0 - x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0));
+    s = x * (1.0 - x2 * k6 * (1.0 - x2 * k20 * (1.0 - x2 * k42)));
+    c = 1.0 - x2 * k2 * (1.0 - x2 * k12 * (1.0 - x2 * k30));
   } else {
     s = std::sin(x);
     c = std::cos(x);

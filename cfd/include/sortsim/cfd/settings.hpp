@@ -60,6 +60,10 @@ struct TimeControl {
   double cfl = 0.5;            // target Courant number dt * sum_d |u_d| / h_d (adaptive)
   double viscous_number = 0.8; // fraction of the explicit-diffusion limit (adaptive)
   double max_dt = 1e-3;        // s
+  // Largest Courant number of one convection sub-step (0: none). A step above it convects in
+  // ceil(cfl / advection_cfl) sub-steps, the inlet patches' sources in each; diffusion and the
+  // pressure projection once per step.
+  double advection_cfl = 0.0;
   // Where fixed_dt came from, for the refusal message.
   config::Location fixed_dt_location;
   std::string fixed_dt_key = "air.time_step.fixed";

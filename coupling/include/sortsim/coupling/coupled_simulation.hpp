@@ -101,6 +101,7 @@ struct Settings {
   double kernel_diameters = 4.0;
   double min_void_fraction = 0.3;
   double max_interval = 5e-4;       // s
+  double idle_interval = 0.0;       // s: longest interval while the air is idle (0: max_interval)
   double response_fraction = 0.25;  // of the drag response times
   double jet_courant = 2.0;         // effective exit velocity x interval / smallest cell
 };
