@@ -35,7 +35,8 @@ feeder:
   mass_flow: 0.1          # kg/s = 100 g/s (paper)
 
 dem:
-  time_step: 1.0e-5       # s, ~20 % of the Rayleigh step of the smallest sphere (checked)
+  time_step: 1.25e-5      # s: 40 steps per camera sample, below 0.19 of the Rayleigh step of the smallest
+                          # sphere (1/60000 s is still accepted under the 0.25 bound); was 1e-5
   default_interaction:    # brick on brick: restitution 0.3-0.6, friction 0.5-0.7 (chosen, typical)
     restitution: 0.5
     friction: 0.6
@@ -67,11 +68,11 @@ air:                      # the air around the nozzle array and the flight to th
     cell_size: 0.004      # m: 33 x 48 x 26 cells; the 8 mm jets are two cells across
   convection: semi_lagrangian   # unconditionally stable: the air step follows the coupling interval
   time_step:
-    cfl: 13.5             # semi-Lagrangian: stable at any Courant number; the same as jet_courant
-    advection_cfl: 4.5    # ... but convected in sub-steps of Courant 4.5 (three per jet step), the jets'
-                          # sources in each: the jet keeps its core (half-velocity radius 2.6 mm against
-                          # 2.8 mm at one step of 4.5, and 3.5 mm at one step of 9), for about half the
-                          # cost of three steps (docs/results.md)
+    cfl: 10.5             # semi-Lagrangian: stable at any Courant number; the same as jet_courant
+    advection_cfl: 3.5    # ... but convected in sub-steps of Courant 3.5 (three per jet step), the jets'
+                          # sources in each: the jet keeps its core (half-velocity radius 2.5 mm on this
+                          # grid, 3.0 mm on 2 mm cells, against 2.8 and 3.0 at one step of 4.5 and 3.5 mm
+                          # at one step of 9), for about half the cost of three steps (docs/results.md)
     max: 0.005            # s: only while the air is idle (coupling.idle_interval)
   pressure:
     tolerance: 1.0e-5     # largest |div u| h / U_ref after the projection: 1.3 mm/s of velocity error at
@@ -92,8 +93,8 @@ air:                      # the air around the nozzle array and the flight to th
 
 coupling:
   drag_model: gidaspow    # dilute stream: Wen-Yu / Schiller-Naumann (void fraction > 0.8)
-  jet_courant: 13.5       # air steps while a jet blows: the jet crosses 13.5 cells per step (42 DEM
-                          # steps), in three convection sub-steps of 4.5 (air.time_step.advection_cfl).
+  jet_courant: 10.5       # air steps while a jet blows: the jet crosses 10.5 cells per step (26 DEM
+                          # steps), in three convection sub-steps of 3.5 (air.time_step.advection_cfl).
                           # One step of 8 without sub-steps widened the jet and blew more neighbours
                           # (docs/results.md)
   idle_interval: 0.005    # s: while no particle is in the air's domain and no valve is about to open

@@ -49,7 +49,7 @@ struct Rig {
     return dem::read_settings(dem_scenario.root());
   }
 
-  Rig(double cell, double courant, double density)
+  Rig(double cell, double courant, double advection_cfl, double density)
       : machine(read_machine(scenario.root())),
         world(dem_settings(density), machine.parts(), machine.domain(), std::nullopt, 11) {
     auto nozzle_section = scenario.root().section("sorter", "").section("nozzle_array", "");
@@ -69,6 +69,7 @@ struct Rig {
     as.outlet_total_pressure = true;  // as in scenarios/s1.yaml: entrained air starts from rest
     as.pressure.tolerance = 1e-6;
     if (courant > 0.0) as.time.cfl = courant;
+    as.time.advection_cfl = advection_cfl;
     air = std::make_unique<cfd::FlowSolver>(as, machine.parts());
     first = centre - 4;
     for (int i = first; i <= centre + 4; ++i) {
@@ -95,7 +96,7 @@ Flight fly(const Shot& shot) {
   const bool fire = shot.fire;
   const int shape_k = shot.shape_k;
   const Eigen::Quaterniond& q = shot.q;
-  Rig rig(cell, courant, shot.density);
+  Rig rig(cell, courant, shot.advection_cfl, shot.density);
   const Machine& machine = rig.machine;
   dem::World& world = rig.world;
   const int centre = rig.centre, first = rig.first;
@@ -173,8 +174,8 @@ Flight fly(const Shot& shot) {
   return out;
 }
 
-JetProfile jet_profile(double cell, double courant) {
-  Rig rig(cell, courant, 1900.0);
+JetProfile jet_profile(double cell, double courant, double advection_cfl) {
+  Rig rig(cell, courant, advection_cfl, 1900.0);
   rig.start();
   const Machine& m = rig.machine;
   const auto& n = m.nozzles()[rig.centre];

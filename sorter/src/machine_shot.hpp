@@ -20,8 +20,10 @@ inline constexpr const char* kNozzleLine = "sorter:\n  nozzle_array: {x: 0.035}\
 // which an unblown particle never passes (it meets the plate 58 mm below the tip).
 inline constexpr double kProbeX = 0.09;
 // The air's Courant number and the jets' in the paper's scenarios (scenarios/s1.yaml, s2.yaml:
-// air.time_step.cfl and coupling.jet_courant).
-inline constexpr double kScenarioCourant = 4.5;
+// air.time_step.cfl and coupling.jet_courant), and that of their convection sub-steps
+// (air.time_step.advection_cfl).
+inline constexpr double kScenarioCourant = 10.5;
+inline constexpr double kScenarioAdvectionCourant = 3.5;
 
 std::string num(double x);  // "%.4g"
 
@@ -54,6 +56,7 @@ struct Shot {
   Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
   double timing_error = 0.0;
   double courant = 0.0;
+  double advection_cfl = 0.0;  // air.time_step.advection_cfl (0: no convection sub-steps)
   bool single_nozzle = false;
   double density = 1900.0;
 };
@@ -76,6 +79,6 @@ struct JetProfile {
   double diameter = 0.0;  // m, the effective (momentum-equivalent) jet's exit diameter
   std::vector<double> offset, speed;
 };
-JetProfile jet_profile(double cell, double courant = 0.0);
+JetProfile jet_profile(double cell, double courant = 0.0, double advection_cfl = 0.0);
 
 }  // namespace sortsim::sorter::shot

@@ -5,7 +5,8 @@
 // (1900 kg/m^3) of 4, 6 and 8 mm passing 0-12.5 mm to its side. The reach is the lateral offset
 // beyond which the particle is no longer carried, found by bisection to 0.8 mm on the scenarios'
 // 4 mm air grid and on a 2 mm grid; the two must agree within 30 %, as the lift does
-// (machine_jet_grid_check). The air and the jets are stepped as in the scenarios (Courant 4.5).
+// (machine_jet_grid_check). The air and the jets are stepped as in the scenarios (Courant 10.5 in
+// convection sub-steps of 3.5).
 //
 // The jet's mean half-velocity radius r_1/2 across the belt where a particle leaving the belt crosses it
 // (about 2.3 diameters of the effective, momentum-equivalent exit from it) is compared with a round
@@ -41,6 +42,7 @@ bool carried(double d, double cell, double offset) {
   s.single_nozzle = true;
   s.density = kSandLimeDensity;
   s.courant = kScenarioCourant;
+  s.advection_cfl = kScenarioAdvectionCourant;
   return fly(s).hopper == Machine::reject_hopper;
 }
 
@@ -97,18 +99,21 @@ std::vector<validation::Result> jet_reach() {
   std::vector<validation::Result> out;
   for (const double d : {0.004, 0.006, 0.008}) {
     const Reach coarse = reach(d, 0.004), fine = reach(d, 0.002);
+    // Relative to the fine grid's reach, or to the coarse one's when the fine grid carries the
+    // particle nowhere (a reach of 0 against one of 2.7 mm is a miss, not an error of 2.7 mm).
+    const double scale = fine.value > 0.0 ? fine.value : coarse.value;
     out.push_back(validation::compare(
         "machine_jet_reach_" + num(d * 1e3) + "mm_4mm_vs_2mm_grid", coarse.value, fine.value, 0.3,
         "a lone sand-lime particle passing one firing nozzle to its side: the lateral offset beyond "
         "which it is no longer carried over the splitter, on the 4 mm air grid against a grid twice "
         "as fine",
-        "m", 0.0,
+        "m", scale,
         "reach 4 mm grid " + num(coarse.value * 1e3) + " mm (offsets in mm, + carried:" + coarse.trace +
             "), 2 mm grid " + num(fine.value * 1e3) + " mm (" + fine.trace.substr(1) +
             "); nozzle pitch 5 mm"));
   }
   for (const double cell : {0.004, 0.002}) {
-    const JetProfile p = jet_profile(cell, kScenarioCourant);
+    const JetProfile p = jet_profile(cell, kScenarioCourant, kScenarioAdvectionCourant);
     double on_axis = 0.0;
     const double r_half = half_velocity_radius(p, on_axis);
     const double S = 0.094, s0 = 4.0 * p.diameter;
@@ -125,7 +130,8 @@ std::vector<validation::Result> jet_reach() {
             " m/s on it, "
             "half of it at " + num(r_half * 1e3) + " mm; exit diameter " + num(p.diameter * 1e3) +
             " mm (the effective, momentum-equivalent jet), air cells " + num(cell * 1e3) +
-            " mm, air and jets at Courant " + num(kScenarioCourant) + " as in the scenarios"));
+            " mm, air and jets at Courant " + num(kScenarioCourant) + " in convection sub-steps of " +
+            num(kScenarioAdvectionCourant) + " as in the scenarios"));
   }
   return out;
 }

@@ -106,8 +106,9 @@ std::vector<validation::Result> grid_check() {
   return out;
 }
 
-// The same deflection with the air stepped at Courant 4 (scenarios/s1.yaml) and 8 instead of the
-// defaults (air 0.5, jets 2): the semi-Lagrangian scheme is stable there, the question is accuracy.
+// The same deflection with the air stepped at Courant 4 and 8 instead of the defaults (air 0.5, jets
+// 2), and as the scenarios step it (Courant 10.5 in convection sub-steps of 3.5): the
+// semi-Lagrangian scheme is stable there, the question is accuracy.
 std::vector<validation::Result> time_step_check() {
   const double d = 0.006;
   const Flight none = fly(d, false, 0.004);
@@ -124,6 +125,19 @@ std::vector<validation::Result> time_step_check() {
         "rise over the unblown flight at x = " + num(kProbeX * 1e3) + " mm: Courant " + num(courant) + " " +
             num(lift * 1e3) + " mm, default steps " + num(lift_reference * 1e3) + " mm; " + describe(f, d)));
   }
+  Shot s;
+  s.d = d;
+  s.courant = kScenarioCourant;
+  s.advection_cfl = kScenarioAdvectionCourant;
+  const Flight f = fly(s);
+  const double lift = f.z_at_probe - none.z_at_probe;
+  out.push_back(validation::compare(
+      "machine_jet_lift_scenario_steps_vs_default", lift, lift_reference, 0.3,
+      "the same shot with the air and the jets stepped as in the scenarios: Courant " + num(kScenarioCourant) +
+          " in convection sub-steps of " + num(kScenarioAdvectionCourant) + " (the default steps: air 0.5, jets 2)",
+      "m", 0.0,
+      "rise over the unblown flight at x = " + num(kProbeX * 1e3) + " mm: scenario steps " + num(lift * 1e3) +
+          " mm, default steps " + num(lift_reference * 1e3) + " mm; " + describe(f, d)));
   return out;
 }
 
