@@ -88,6 +88,38 @@ TEST(CfdSolver, SameSettingsAndThreadsGiveBitIdenticalResults) {
   }
 }
 
+// air.time_step.advection_cfl: a step convects in ceil(Courant / advection_cfl) sub-steps, the open
+// jet counted at its exit speed; a limit above every step's Courant number changes no bit; the
+// projection still leaves the field divergence-free.
+TEST(CfdSolver, ConvectionSubStepsFollowTheCourantNumber) {
+  auto stepped = [](double advection_cfl, std::vector<int>* substeps) {
+    Settings s = box_settings("semi_lagrangian");
+    s.time.cfl = 6.0;
+    s.time.advection_cfl = advection_cfl;
+    auto air = std::make_unique<FlowSolver>(s, box_parts());
+    for (int k = 0; k < 6; ++k) {
+      air->step();
+      if (substeps) substeps->push_back(air->last_step().advection_substeps);
+      EXPECT_LT(air->last_step().divergence, 10.0 * s.pressure.tolerance) << "step " << k;
+    }
+    return air;
+  };
+  std::vector<int> none, two, wide;
+  const auto plain = stepped(0.0, &none);
+  const auto sub = stepped(3.0, &two);
+  const auto loose = stepped(100.0, &wide);
+  for (int k = 0; k < 6; ++k) {
+    EXPECT_EQ(none[k], 1);
+    EXPECT_EQ(wide[k], 1);
+    // The step's Courant number is 6 along the 40 m/s jet, so two sub-steps of 3 (a third when the
+    // field's own rate is a little above the jet's).
+    EXPECT_GE(two[k], 2) << "step " << k;
+    EXPECT_LE(two[k], 3) << "step " << k;
+  }
+  EXPECT_EQ(snapshot(*plain), snapshot(*loose));
+  EXPECT_NE(snapshot(*plain), snapshot(*sub));
+}
+
 // Also with total-pressure open faces, whose boundary pressure follows from the restored velocity.
 TEST(CfdSolver, ResumedRunEqualsUninterruptedRun) {
   for (const std::string variant : {"tvd_van_leer", "semi_lagrangian_maccormack", "total_pressure"}) {

@@ -88,6 +88,25 @@ TEST_F(IntegrationEndToEnd, SortsAndAKilledRunResumesExactly) {
                         "air/air_log.csv"})
     EXPECT_TRUE(fs::exists(full_ / f)) << f;
   EXPECT_FALSE(fs::exists(full_ / "checkpoint")) << "a finished run keeps no checkpoint";
+  // The air's log: steps of coupling.idle_interval (5 ms) before the first particle reaches the air,
+  // and jet steps convected in sub-steps (air.time_step.advection_cfl).
+  {
+    std::ifstream in(full_ / "air/air_log.csv");
+    std::string line;
+    std::getline(in, line);
+    ASSERT_NE(line.find(",advection_substeps,momentum_s,pressure_s"), std::string::npos) << line;
+    int idle = 0, substepped = 0;
+    while (std::getline(in, line)) {
+      std::vector<std::string> field;
+      std::stringstream row(line);
+      for (std::string f; std::getline(row, f, ',');) field.push_back(f);
+      ASSERT_EQ(field.size(), 12u) << line;
+      if (std::fabs(std::stod(field[2]) - 0.005) < 1e-9) ++idle;
+      if (std::stoi(field[9]) > 1) ++substepped;
+    }
+    EXPECT_GT(idle, 0);
+    EXPECT_GT(substepped, 0);
+  }
 
   const fs::path cut = scratch("cut");
   const std::string log = cut.string() + ".log";
