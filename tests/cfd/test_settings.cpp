@@ -91,6 +91,11 @@ TEST(CfdSettings, BadInputNamesFileKeyAndLimit) {
   EXPECT_NE(e.find("air.time_step.cfl"), std::string::npos) << e;
   EXPECT_NE(e.find("stability limit"), std::string::npos) << e;
 
+  e = error_of(std::string(kBox) + "  time_step: {advection_cfl: -1}\n");
+  EXPECT_NE(e.find("air.yaml:3"), std::string::npos) << e;
+  EXPECT_NE(e.find("air.time_step.advection_cfl"), std::string::npos) << e;
+  EXPECT_NE(e.find(">= 0"), std::string::npos) << e;
+
   e = error_of(std::string(kBox) + "  grid: {cells: [10, 2.5, 3]}\n");
   EXPECT_NE(e.find("air.grid.cells"), std::string::npos) << e;
 

@@ -1,4 +1,5 @@
 #include "sortsim/core/config.hpp"
+#include "sortsim/coupling/coupled_simulation.hpp"
 #include "sortsim/coupling/nozzle_array.hpp"
 
 #include <gtest/gtest.h>
@@ -185,4 +186,21 @@ TEST(CouplingNozzleController, ValveRuleKeysAreCheckedWhereTheyAreRead) {
           << what;
     }
   }
+}
+
+// coupling.idle_interval: the longest interval while the air is idle; a negative one is refused with
+// the file, line and key.
+TEST(CouplingSettings, IdleIntervalIsReadAndANegativeOneIsRefused) {
+  auto ok = sortsim::config::Scenario::from_string("coupling:\n  idle_interval: 0.005\n", "c.yaml");
+  EXPECT_DOUBLE_EQ(read_settings(ok.root()).idle_interval, 0.005);
+  std::string e;
+  try {
+    auto bad = sortsim::config::Scenario::from_string("coupling:\n  idle_interval: -0.001\n", "c.yaml");
+    read_settings(bad.root());
+  } catch (const sortsim::config::Error& err) {
+    e = err.what();
+  }
+  EXPECT_NE(e.find("c.yaml:2"), std::string::npos) << e;
+  EXPECT_NE(e.find("coupling.idle_interval"), std::string::npos) << e;
+  EXPECT_NE(e.find(">= 0"), std::string::npos) << e;
 }
