@@ -37,6 +37,13 @@ void setup(CLI::App& sub) {
       ->capture_default_str()->check(check::non_negative());
   sub.add_option("--outputs", o.outputs_per_sequence, "streaming: output steps per training sequence")
       ->capture_default_str()->check(check::range(1, 1000));
+  sub.add_option("--stride", o.sequence_stride,
+                 "streaming: frames between the starts of training sequences (0: --outputs, each "
+                 "frame an output once per epoch; smaller: overlapping sequences, more steps)")
+      ->capture_default_str()->check(check::non_negative());
+  sub.add_option("--init", o.init_path,
+                 "Start from this model's weights (same preset) instead of fresh ones, e.g. to teach "
+                 "a window-trained model to carry its state (--mode streaming)");
   sub.add_option("--seed", seed, "Seed of the initial weights and the data order")
       ->capture_default_str()->check(check::non_negative());
   sub.add_option("--threads", o.threads, "OpenMP threads (0: the default)")->check(check::non_negative());

@@ -16,6 +16,7 @@
 
 #include <time.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -86,20 +87,32 @@ int main() {
       for (RunMode mode : {RunMode::window, RunMode::streaming}) {
         ForecastRunner run(model, mode, info.rows.target_rows(), info.image.width_px, threads);
         for (int i = 0; i < 12; ++i) run.push(frames[i % frames.size()]);  // warm-up
-        const int n = quick ? 10 : (preset == "paper" && mode == RunMode::window ? 20 : 60);
+        // The fast preset streams at 200 fps in the loop: enough frames for its 99th percentile.
+        const int n = quick ? 10
+                            : (preset == "paper" ? (mode == RunMode::window ? 20 : 60)
+                                                 : (mode == RunMode::streaming ? 400 : 100));
+        std::vector<double> each_ms;
         const auto t0 = std::chrono::steady_clock::now();
         const double c0 = cpu_seconds();
-        for (int i = 0; i < n; ++i) run.push(frames[i % frames.size()]);
+        for (int i = 0; i < n; ++i) {
+          const auto f0 = std::chrono::steady_clock::now();
+          run.push(frames[i % frames.size()]);
+          each_ms.push_back(1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - f0).count());
+        }
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const double ms = 1e3 * wall / n;
-        char extra[256];
+        std::sort(each_ms.begin(), each_ms.end());
+        const double p99 = each_ms[std::min<std::size_t>(each_ms.size() - 1, (99 * each_ms.size()) / 100)];
+        const long late = std::count_if(each_ms.begin(), each_ms.end(), [&](double x) { return x > 1e3 * info.frame_interval; });
+        char extra[320];
         std::snprintf(extra, sizeof extra,
                       ", \"preset\": \"%s\", \"mode\": \"%s\", \"threads\": %d, \"frames\": %d, "
+                      "\"p99_ms\": %.4g, \"late_frames\": %ld, "
                       "\"cpu_ms_per_frame\": %.4g, \"load_average\": %.2f, \"parameters\": %lld, "
                       "\"peer\": \"paper, RTX 2080 Ti, one window call\", \"peer_value\": 58, "
                       "\"ratio\": %.4g",
-                      preset.c_str(), run_mode_name(mode), threads, n, 1e3 * (cpu_seconds() - c0) / n,
-                      load_average(), model.parameter_count(), ms / 58.0);
+                      preset.c_str(), run_mode_name(mode), threads, n, p99, late,
+                      1e3 * (cpu_seconds() - c0) / n, load_average(), model.parameter_count(), ms / 58.0);
         print("gridsort_inference",
               preset + "_" + run_mode_name(mode) + "_t" + std::to_string(threads) + "_ms_per_frame",
               ms, "ms/frame", extra);

@@ -42,6 +42,11 @@ GridsortSettings read_gridsort_settings(config::Section s,
                           {"m/s", "v_avg, the particle speed that converts forecast rows to time "
                                   "(paper: the belt speed; 0 takes sorter.belt.speed).",
                            Range::non_negative()});
+  g.follow_belt_speed = s.get(
+      "follow_belt_speed", g.follow_belt_speed,
+      {"", "On a belt faster or slower than the model's training data, move the nozzle line in the "
+           "forecast by (v - v_trained) P dt: the network carries each particle as far in P frames "
+           "as it moved in training. false: the forecast is taken as it is (paper)."});
   g.eject_probability = s.get(
       "eject_probability", g.eject_probability,
       {"", "0: every forecast pixel takes its most likely class (paper, Sec. 3.1). Above 0: a pixel "
@@ -159,7 +164,8 @@ std::string camera_mismatch(const ModelGeometry& t, const ImageGeometry& live,
 
 ForecastGeometry forecast_geometry(const ModelGeometry& t, const DeploymentRows& rows,
                                    const ImageGeometry& live, int out_h, int out_w,
-                                   double average_speed, double frame_interval) {
+                                   double average_speed, double frame_interval,
+                                   double speed_lead_m) {
   ForecastGeometry g;
   const int target_rows = t.rows.target_rows();
   g.height_px = out_h > 0 ? out_h : target_rows;
@@ -172,11 +178,16 @@ ForecastGeometry forecast_geometry(const ModelGeometry& t, const DeploymentRows&
   // nozzle line lies shift_m upstream of the virtual one in forecast coordinates.
   const double virtual_row = (t.rows.virtual_nozzle_row() - t.rows.target_begin) * g.height_px /
                              static_cast<double>(target_rows);
-  g.nozzle_row = virtual_row - rows.shift_m / g.row_length;
+  g.nozzle_row = virtual_row - (rows.shift_m + speed_lead_m) / g.row_length;
   g.horizon_frames = t.horizon_frames;
   g.frame_interval = frame_interval;
   g.average_speed = average_speed;
   return g;
+}
+
+double speed_lead(const ModelGeometry& t, double belt_speed, double frame_interval) {
+  if (!(t.belt_speed > 0.0) || !(belt_speed > 0.0)) return 0.0;
+  return (belt_speed - t.belt_speed) * t.horizon_frames * frame_interval;
 }
 
 }  // namespace sortsim::gridsort

@@ -43,8 +43,12 @@ class GridsortAlgorithm : public sorter::SortingAlgorithm {
              "'" + path + "', which differs in:" + mismatch +
                  "\n  (train one on this camera: sortsim dataset + sortsim train)");
     const double v_belt = ctx.machine->belt_speed();
+    const double lead = g.follow_belt_speed ? speed_lead(t, v_belt, ctx.frame_interval) : 0.0;
     if (const std::string k = kinematics_mismatch(t, v_belt, ctx.mass_flow); !k.empty())
       warn("gridsort: '" + path + "' was trained on another feed than this scenario's:" + k +
+           (lead != 0.0 ? "\n  the activation times are corrected for the belt speed "
+                          "(algorithm.gridsort.follow_belt_speed)"
+                        : "") +
            "\n  (train on this feed, or on several: sortsim dataset + sortsim train)");
     if (t.mass_flow <= 0.0)
       info("gridsort: the model does not record the mass flow it was trained at (made before "
@@ -75,7 +79,7 @@ class GridsortAlgorithm : public sorter::SortingAlgorithm {
            run_mode_name(model.info().trained_for) + " in " + run_mode_name(mode) + " mode");
     const ForecastGeometry fg = forecast_geometry(
         t, rows_, ctx.image, g.output_height_px, g.output_width_px,
-        g.average_speed > 0 ? g.average_speed : v_belt, ctx.frame_interval);
+        g.average_speed > 0 ? g.average_speed : v_belt, ctx.frame_interval, lead);
     for (std::size_t c = 0; c < ctx.class_eject.size(); ++c)
       if (ctx.class_eject[c]) g.activation.eject_values.push_back(static_cast<std::uint8_t>(c + 1));
     eject_probability_ = g.eject_probability;

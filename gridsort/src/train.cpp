@@ -103,6 +103,8 @@ json options_json(const TrainOptions& o, const Dataset& data, const ModelSpec& s
           {"lr_decay", o.lr_decay},
           {"warmup_frames", o.warmup_frames},
           {"outputs_per_sequence", o.outputs_per_sequence},
+          {"sequence_stride", o.sequence_stride},
+          {"initialised_from", o.init_path},
           {"seed", o.seed},
           {"max_batches_per_epoch", o.max_batches_per_epoch},
           {"threads", o.threads}};
@@ -196,6 +198,8 @@ TrainReport train(const TrainOptions& o_in) {
     o.lr_decay = so.at("lr_decay").get<double>();
     o.warmup_frames = so.at("warmup_frames").get<int>();
     o.outputs_per_sequence = so.at("outputs_per_sequence").get<int>();
+    o.sequence_stride = so.value("sequence_stride", 0);  // absent in checkpoints before 2026-12-24
+    o.init_path = so.value("initialised_from", std::string());
     o.seed = so.at("seed").get<std::uint64_t>();
     o.max_batches_per_epoch = so.at("max_batches_per_epoch").get<long long>();
     for (const auto& e : checkpoint_header.at("history")) report.epochs.push_back(epoch_from_json(e));
@@ -205,6 +209,8 @@ TrainReport train(const TrainOptions& o_in) {
   const int W = o.mode == RunMode::window ? N : (o.warmup_frames > 0 ? o.warmup_frames : N);
   const int T_out = o.mode == RunMode::window ? 1 : o.outputs_per_sequence;
   if (T_out < 1) throw std::invalid_argument("--outputs must be at least 1");
+  if (o.sequence_stride < 0) throw std::invalid_argument("--stride must be >= 0");
+  const int stride = o.sequence_stride > 0 ? o.sequence_stride : T_out;
   const int L = W + T_out - 1;  // input frames per training item
   ModelInfo mi;
   if (o.preset.empty()) {
@@ -223,7 +229,7 @@ TrainReport train(const TrainOptions& o_in) {
                                          for (int& j : v) j -= N - 1;  // first input frame
                                          return v;
                                        }()
-                                     : data.sequence_starts(Split::train, L, T_out);
+                                     : data.sequence_starts(Split::train, L, stride);
   if (items.empty())
     throw std::runtime_error("data set '" + o.data_dir + "' has no training " +
                              (o.mode == RunMode::window ? "windows" : "sequences") + " of " +
@@ -234,8 +240,17 @@ TrainReport train(const TrainOptions& o_in) {
   TorchThreads threads(o.threads);
   Model model = Model::create(mi, o.seed, o.device);
   auto& m = *model.impl();
-  if (!checkpoint_weights.empty())
+  if (!checkpoint_weights.empty()) {
     weights_from_bytes(m.net, checkpoint_weights, m.device, report.checkpoint_path);
+  } else if (!o.init_path.empty()) {
+    const Model init = Model::load(o.init_path, o.device);
+    if (to_json(init.info().spec) != to_json(mi.spec))
+      throw std::invalid_argument("--init: '" + o.init_path + "' is a different network (" +
+                                  describe(init.info().spec) + ") from the one to train (" +
+                                  describe(mi.spec) + ")");
+    weights_from_bytes(m.net, weights_to_bytes(init.impl()->net), m.device, o.init_path);
+    info("train: initial weights from '" + o.init_path + "'");
+  }
   report.parameters = model.parameter_count();
   info(describe(mi.spec) + "  paper's model: 3362435 parameters; this one: " +
        std::to_string(report.parameters));

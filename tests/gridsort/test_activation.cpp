@@ -290,3 +290,47 @@ TEST(GridsortAlgorithm, AnotherFeedIsNamedWithHowMuchItDiffers) {
   t.mass_flow = 0.0;  // a model that does not record it
   EXPECT_EQ(kinematics_mismatch(t, 1.1, 0.5), "");
 }
+
+// The belt-speed correction: at 1.3 m/s a model trained at 1.1 places each particle
+// (1.3 - 1.1) m/s x 10 x 5 ms = 10 mm short after its P frames, so the nozzle line moves 10 mm
+// upstream in the forecast's rows (earlier activations); the same speed, or no recorded speed, moves
+// nothing.
+TEST(GridsortAlgorithm, AFasterBeltMovesTheNozzleLineByTheForecastsShortfall) {
+  ModelGeometry t;
+  t.image.width_px = 408;
+  t.image.height_px = 293;
+  t.image.x_last = 0.015 - 0.0586;
+  t.image.x_first = t.image.x_last - 0.129;
+  t.image.y_first = -0.09;
+  t.image.y_last = 0.09;
+  t.rows = split_rows(ImageSplit{}, 293);
+  t.horizon_frames = 10;
+  t.frame_interval = 0.005;
+  t.belt_speed = 1.1;
+  EXPECT_NEAR(speed_lead(t, 1.3, 0.005), 0.010, 1e-12);
+  EXPECT_NEAR(speed_lead(t, 0.9, 0.005), -0.010, 1e-12);
+  EXPECT_EQ(speed_lead(t, 1.1, 0.005), 0.0);
+  const DeploymentRows dep = deployment_rows(t.image, t.rows.input_rows(),
+                                             t.input_end_to_nozzle_m(), 0.015);
+  const ForecastGeometry same = forecast_geometry(t, dep, t.image, 0, 0, 1.3, 0.005);
+  const ForecastGeometry fast =
+      forecast_geometry(t, dep, t.image, 0, 0, 1.3, 0.005, speed_lead(t, 1.3, 0.005));
+  EXPECT_NEAR(same.nozzle_row - fast.nozzle_row, 0.010 / same.row_length, 1e-9);
+  t.belt_speed = 0.0;  // not recorded: no correction
+  EXPECT_EQ(speed_lead(t, 1.3, 0.005), 0.0);
+}
+
+// The model the loop uses by default is in models/, streams (one step per frame: the real-time
+// choice), and records the feed it was trained on, so that another belt speed or load is named.
+TEST(GridsortAlgorithm, TheDefaultModelIsThereStreamsAndRecordsItsFeed) {
+  const std::string path = resolve_model_path(GridsortSettings{}.model, "");
+  ASSERT_FALSE(path.empty()) << GridsortSettings{}.model << " not in " << models_dir();
+  const Model m = Model::load(path);
+  EXPECT_EQ(m.info().trained_for, RunMode::streaming);
+  EXPECT_EQ(m.info().spec.preset, "fast");
+  EXPECT_NEAR(m.info().geometry.belt_speed, 1.1, 1e-9);     // scenarios/training.yaml (S1's belt)
+  EXPECT_NEAR(m.info().geometry.mass_flow, 0.1, 1e-9);      // 70 + 30 g/s
+  EXPECT_NEAR(m.info().geometry.frame_interval, 0.005, 1e-12);
+  EXPECT_EQ(kinematics_mismatch(m.info().geometry, 1.1, 0.1), "");
+  EXPECT_NE(kinematics_mismatch(m.info().geometry, 1.1, 0.5).find("mass flow"), std::string::npos);
+}

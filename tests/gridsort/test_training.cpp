@@ -93,6 +93,59 @@ TEST(GridsortTraining, SameSeedSameWeightsAndResumeEqualsOneRun) {
   }
 }
 
+// --init: a fine-tune starts from the given model's weights (zero epochs' worth of change is not
+// possible, so compare with the same steps from fresh weights: they must differ, and from the same
+// init twice they must agree); a network of another shape is refused with both named. --stride
+// below --outputs makes overlapping sequences: more training items per epoch.
+TEST(GridsortTraining, FineTuningStartsFromTheGivenModelAndStrideSetsTheSequences) {
+  const std::string base = tiny::temp_dir("train_init_base") + ".model";
+  TrainOptions o = tiny_options(data_dir(), base);
+  o.mode = RunMode::window;
+  o.epochs = 1;
+  o.max_batches_per_epoch = 3;
+  o.validation_frames = 10;
+  train(o);
+  const std::string a = tiny::temp_dir("train_init_a") + ".model";
+  const std::string b = tiny::temp_dir("train_init_b") + ".model";
+  const std::string fresh = tiny::temp_dir("train_init_fresh") + ".model";
+  TrainOptions f = tiny_options(data_dir(), a);
+  f.mode = RunMode::streaming;
+  f.outputs_per_sequence = 4;
+  f.epochs = 1;
+  f.max_batches_per_epoch = 2;
+  f.validation_frames = 10;
+  f.init_path = base;
+  const TrainReport ra = train(f);
+  f.out_path = b;
+  train(f);
+  EXPECT_EQ(Model::load(a).flat_parameters(), Model::load(b).flat_parameters());
+  f.out_path = fresh;
+  f.init_path.clear();
+  const TrainReport rf = train(f);
+  EXPECT_NE(Model::load(a).flat_parameters(), Model::load(fresh).flat_parameters());
+  EXPECT_NE(Model::load(a).info().training_json.find(base), std::string::npos);
+  EXPECT_EQ(ra.training_items, rf.training_items);
+  f.sequence_stride = 1;
+  f.out_path = b;
+  const TrainReport rs = train(f);
+  EXPECT_GT(rs.training_items, 3 * rf.training_items) << "stride 1 against 4";
+
+  TrainOptions other = f;
+  other.init_path = base;
+  other.spec.lstm_filters += 2;
+  try {
+    train(other);
+    ADD_FAILURE() << "a model of another shape was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("--init"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("different network"), std::string::npos) << e.what();
+  }
+  for (const auto& p : {base, a, b, fresh}) {
+    fs::remove(p);
+    fs::remove(p + ".checkpoint");
+  }
+}
+
 TEST(GridsortTraining, BadOptionsAreRefused) {
   TrainOptions o = tiny_options(data_dir(), tiny::temp_dir("train_d") + ".model");
   o.epochs = 0;

@@ -16,12 +16,14 @@
 namespace sortsim::gridsort {
 
 struct GridsortSettings {
-  std::string model = "gridsort-fast-window.model";  // relative: scenario folder, then models/
+  std::string model = "gridsort-fast-streaming.model";  // relative: scenario folder, then models/
   std::string mode = "model";                 // "model" (as trained), "window", "streaming"
   int threads = 0;                            // 0: the process's OpenMP default
   std::string device = "cpu";
   int output_height_px = 0, output_width_px = 0;  // H_out x W_out; 0: the target part's size
   double average_speed = 0.0;                 // m/s; 0: the belt speed (paper)
+  // Correct the activation times for a belt faster or slower than in training (speed_lead).
+  bool follow_belt_speed = true;
   // 0: each pixel takes its most likely class (paper). > 0: a pixel counts for a class to eject
   // only when the forecast gives that class at least this probability (narrows blurred blobs).
   double eject_probability = 0.0;
@@ -54,10 +56,17 @@ std::string camera_mismatch(const ModelGeometry& trained, const ImageGeometry& l
 std::string kinematics_mismatch(const ModelGeometry& trained, double belt_speed, double mass_flow);
 
 // The forecast's geometry in the loop: H_out x W_out over the trained target part, with the nozzle
-// row moved by the deployment shift (paper, Sec. 5.1: the virtual nozzle line coincides with x_N).
+// row moved by the deployment shift (paper, Sec. 5.1: the virtual nozzle line coincides with x_N)
+// and by `speed_lead_m`, how far downstream of its forecast a particle really is after the P
+// frames (see speed_lead).
 ForecastGeometry forecast_geometry(const ModelGeometry& trained, const DeploymentRows& rows,
                                    const ImageGeometry& live, int output_height_px,
                                    int output_width_px, double average_speed,
-                                   double frame_interval);
+                                   double frame_interval, double speed_lead_m = 0.0);
+
+// A network that learned to carry each particle v_trained P dt along the belt in its P-frame
+// forecast places it (v - v_trained) P dt short when the belt runs at v: the lead that
+// forecast_geometry corrects the timing for (0 when the trained speed is not recorded).
+double speed_lead(const ModelGeometry& trained, double belt_speed, double frame_interval);
 
 }  // namespace sortsim::gridsort

@@ -4,7 +4,7 @@
 //
 // This header holds no LibTorch type: the network lives behind Model's pointer to implementation.
 //
-//   gridsort::Model m = gridsort::Model::load("models/gridsort-fast.model");
+//   gridsort::Model m = gridsort::Model::load("models/gridsort-fast-streaming.model");
 //   gridsort::ForecastRunner run(m, gridsort::RunMode::streaming, 49, 408);
 //   for (each frame) if (run.push(input_part_rgb)) use(run.class_map());
 #pragma once

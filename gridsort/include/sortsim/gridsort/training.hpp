@@ -26,6 +26,10 @@ struct TrainOptions {
   double lr_decay = 0.8;         // paper: x 0.8 per epoch
   int warmup_frames = 0;         // streaming: frames before the first output (0: N)
   int outputs_per_sequence = 10; // streaming: output steps per training sequence
+  int sequence_stride = 0;       // streaming: frames between sequence starts (0: outputs_per_sequence)
+  // Initial weights from this model file instead of fresh ones (fine-tuning, e.g. a window-trained
+  // model taught to carry its state); its architecture must be the preset's.
+  std::string init_path;
   std::uint64_t seed = 1;        // weights (torch::manual_seed) and data order
   int threads = 0;               // 0: the OpenMP default
   std::string device = "cpu";
