@@ -108,9 +108,10 @@ camera:
 algorithm:
   name: predictive_tracking
   gridsort:                 # with --algorithm gridsort
-    eject_probability: 0.6  # brick pixels only where the forecast is >= 60 % sure: the forecast
+    eject_probability: 0.7  # brick pixels only where the forecast is >= 70 % sure: the forecast
                             # blobs are wider than the particles, and a surer pixel blows fewer
-                            # neighbours. Chosen on the demo for both fast models (docs/results.md)
+                            # neighbours. Streaming default model, demo seeds 1, 2, 7 and full S1:
+                            # 0.7 above 0.6 in TPR at the same TNR (docs/results.md, 2026-12-24)
 
 output:
   vtk_interval: 0.1       # s: 300 frames over the run is enough to watch it in ParaView
