@@ -85,6 +85,16 @@ class GridsortAlgorithm : public sorter::SortingAlgorithm {
     eject_probability_ = g.eject_probability;
     eject_values_ = g.activation.eject_values;
     runner_ = std::make_unique<ForecastRunner>(model, mode, fg.height_px, fg.width_px, g.threads);
+    // A sorter runs its network before the material arrives: the first calls build LibTorch's
+    // kernels and buffers (tens of ms each), which no camera frame waits for on a real machine.
+    // A throwaway runner on blank frames, so the run's own state and results are untouched.
+    {
+      const auto t0 = std::chrono::steady_clock::now();
+      ForecastRunner warm(model, mode, fg.height_px, fg.width_px, g.threads);
+      const cv::Mat blank = cv::Mat::zeros(rows_.input_end - rows_.input_begin, ctx.image.width_px, CV_8UC3);
+      for (int i = 0; i < model.info().warmup_frames + 3; ++i) warm.push(blank);
+      warmup_seconds_ = wall_seconds_since(t0);
+    }
     extractor_ = std::make_unique<ActivationExtractor>(fg, g.activation, *ctx.machine);
   }
 
@@ -116,7 +126,8 @@ class GridsortAlgorithm : public sorter::SortingAlgorithm {
             {"boxes_acted_on", static_cast<double>(boxes_emitted_)},
             {"boxes_seen_again", static_cast<double>(extractor_->suppressed())},
             {"activations", static_cast<double>(activations_)},
-            {"network_ms_per_frame", frames_ ? 1e3 * network_seconds_ / frames_ : 0.0}};
+            {"network_ms_per_frame", frames_ ? 1e3 * network_seconds_ / frames_ : 0.0},
+            {"network_warmup_ms", 1e3 * warmup_seconds_}};
   }
 
   void save_state(ArchiveWriter& out) const override {
@@ -148,6 +159,7 @@ class GridsortAlgorithm : public sorter::SortingAlgorithm {
   std::unique_ptr<ActivationExtractor> extractor_;
   long long frames_ = 0, forecasts_ = 0, boxes_emitted_ = 0, activations_ = 0;
   double network_seconds_ = 0.0;  // wall time: reported, never part of the state's results
+  double warmup_seconds_ = 0.0;   // the same: the throwaway runs before the first frame
 };
 
 const bool registered = sorter::AlgorithmRegistry::add(
