@@ -131,7 +131,9 @@ TEST(GridsortActivation, BandZeroIssuesEveryBoxAndSorterRulesAreOffered) {
   EXPECT_NEAR(sa[0].start_time + 0.5 * sa[0].duration, 1.020 + shift, 1e-9);
 }
 
-TEST(GridsortActivation, ForecastGeometryFollowsTheDeploymentShift) {
+// The default camera's trained geometry: 408 x 293 px over 180 x 129 mm, its view ending 58.6 mm
+// before a nozzle line at x = 15 mm, the paper's split, P = 10.
+static ModelGeometry s1_camera_model() {
   ModelGeometry t;
   t.image.width_px = 408;
   t.image.height_px = 293;
@@ -141,6 +143,11 @@ TEST(GridsortActivation, ForecastGeometryFollowsTheDeploymentShift) {
   t.image.y_last = 0.09;
   t.rows = split_rows(ImageSplit{}, 293);
   t.horizon_frames = 10;
+  return t;
+}
+
+TEST(GridsortActivation, ForecastGeometryFollowsTheDeploymentShift) {
+  ModelGeometry t = s1_camera_model();
   const DeploymentRows dep = deployment_rows(t.image, t.rows.input_rows(),
                                              t.input_end_to_nozzle_m(), 0.015);
   const ForecastGeometry g = forecast_geometry(t, dep, t.image, 0, 0, 1.1, 0.005);
@@ -296,15 +303,7 @@ TEST(GridsortAlgorithm, AnotherFeedIsNamedWithHowMuchItDiffers) {
 // upstream in the forecast's rows (earlier activations); the same speed, or no recorded speed, moves
 // nothing.
 TEST(GridsortAlgorithm, AFasterBeltMovesTheNozzleLineByTheForecastsShortfall) {
-  ModelGeometry t;
-  t.image.width_px = 408;
-  t.image.height_px = 293;
-  t.image.x_last = 0.015 - 0.0586;
-  t.image.x_first = t.image.x_last - 0.129;
-  t.image.y_first = -0.09;
-  t.image.y_last = 0.09;
-  t.rows = split_rows(ImageSplit{}, 293);
-  t.horizon_frames = 10;
+  ModelGeometry t = s1_camera_model();
   t.frame_interval = 0.005;
   t.belt_speed = 1.1;
   EXPECT_NEAR(speed_lead(t, 1.3, 0.005), 0.010, 1e-12);
