@@ -1,8 +1,11 @@
 #include "sortsim/sorter/algorithm_loop.hpp"
 
+#include "sortsim/core/io.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 #include <stdexcept>
 
@@ -54,11 +57,24 @@ double AlgorithmLoop::frame_ms_p99() const { return percentile(frame_ms_, 0.99);
 std::vector<std::pair<std::string, double>> AlgorithmLoop::statistics() const {
   const double max = frame_ms_.empty() ? 0.0 : *std::max_element(frame_ms_.begin(), frame_ms_.end());
   return {{"frame_ms_mean", frame_ms_mean()},
+          {"frame_ms_p50", percentile(frame_ms_, 0.50)},
+          {"frame_ms_p90", percentile(frame_ms_, 0.90)},
           {"frame_ms_p99", frame_ms_p99()},
           {"frame_ms_max", max},
           {"late_frames", static_cast<double>(late_frames_)},
           {"frame_budget_ms", 1e3 * frame_interval_},
           {"latency_ms", 1e3 * latency_}};
+}
+
+void write_frame_times_csv(const std::vector<float>& frame_ms, const std::string& path) {
+  std::string text = "frame,frame_ms\n";
+  text.reserve(text.size() + 16 * frame_ms.size());
+  char line[48];
+  for (std::size_t i = 0; i < frame_ms.size(); ++i) {
+    std::snprintf(line, sizeof line, "%zu,%.4f\n", i, static_cast<double>(frame_ms[i]));
+    text += line;
+  }
+  io::write_file_atomic(path, text);
 }
 
 void AlgorithmLoop::save_state(ArchiveWriter& out) const {

@@ -312,6 +312,7 @@ class Run {
     if (scene_video_) scene_video_->close();
     recorder_.write_particles_csv(sim_, out_ + "/particles.csv");
     recorder_.write_activations_csv(out_ + "/activations.csv");
+    write_frame_times_csv(algorithm_loop_.frame_ms(), out_ + "/algorithm_frames.csv");
     recorder_.write_trajectories_csv(out_ + "/trajectories.csv", settings_.class_names);
     nlohmann::ordered_json j;
     j["scenario"] = settings_.name;

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <fstream>
+#include <string>
 #include <map>
 #include <thread>
 
@@ -81,9 +83,31 @@ TEST(SorterAlgorithmLoop, FrameTimesAndLateFrames) {
   EXPECT_LT(loop.frame_ms_mean(), 2.0);
   std::map<std::string, double> st;
   for (const auto& [k, v] : loop.statistics()) st[k] = v;
-  for (const char* k : {"frame_ms_mean", "frame_ms_p99", "frame_ms_max", "late_frames", "latency_ms"})
+  for (const char* k : {"frame_ms_mean", "frame_ms_p50", "frame_ms_p90", "frame_ms_p99", "frame_ms_max",
+                        "late_frames", "latency_ms"})
     EXPECT_TRUE(st.count(k)) << k;
   EXPECT_EQ(st["late_frames"], 3.0);
+  EXPECT_LT(st["frame_ms_p90"], 7.5) << "90 of 100 frames were fast";
+  EXPECT_LE(st["frame_ms_p50"], st["frame_ms_p90"]);
+  // Every frame's time, in order: the three slow ones first, and in the CSV as recorded.
+  const auto& ms = loop.frame_ms();
+  ASSERT_EQ(ms.size(), 100u);
+  for (int i = 0; i < 3; ++i) EXPECT_GE(ms[i], 7.5f) << i;
+  const std::string path = ::testing::TempDir() + "/algorithm_frames.csv";
+  write_frame_times_csv(ms, path);
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "frame,frame_ms");
+  int rows = 0;
+  while (std::getline(in, line)) {
+    const auto comma = line.find(',');
+    ASSERT_NE(comma, std::string::npos) << line;
+    EXPECT_EQ(std::stoi(line.substr(0, comma)), rows);
+    EXPECT_NEAR(std::stod(line.substr(comma + 1)), ms[rows], 1e-3) << line;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 100);
 }
 
 TEST(SorterAlgorithmLoop, PercentileIsNearestRank) {

@@ -29,7 +29,9 @@ class AlgorithmLoop {
   double frame_ms_mean() const;
   double frame_ms_p99() const;  // nearest-rank 99th percentile
   long long late_frames() const { return late_frames_; }
-  // frame_ms_mean, frame_ms_p99, frame_ms_max, late_frames, latency_ms.
+  // Every processed frame's wall time, in frame order (what `algorithm_frames.csv` holds).
+  const std::vector<float>& frame_ms() const { return frame_ms_; }
+  // frame_ms_mean, frame_ms_p50, frame_ms_p90, frame_ms_p99, frame_ms_max, late_frames, latency_ms.
   std::vector<std::pair<std::string, double>> statistics() const;
 
   void save_state(ArchiveWriter& out) const;
@@ -49,5 +51,8 @@ class AlgorithmLoop {
 
 // Nearest-rank percentile (q in [0, 1]) of the values; 0 for none.
 double percentile(std::vector<float> values, double q);
+
+// frame,frame_ms: one line per processed frame (frame = its rank among the processed frames).
+void write_frame_times_csv(const std::vector<float>& frame_ms, const std::string& path);
 
 }  // namespace sortsim::sorter
