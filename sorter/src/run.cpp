@@ -16,6 +16,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/core/utility.hpp>
 
 #include <chrono>
 #include <cmath>
@@ -65,6 +66,11 @@ class Run {
   explicit Run(config::Scenario& scenario)
       : settings_(read_scenario_settings(scenario)), sim_(settings_, timers_), recorder_(sim_),
         algorithm_loop_(settings_.algorithm_latency, sim_.frame_interval()) {
+    // OpenCV's own pool (TBB workers) off: its workers spin beside the OpenMP team that the air,
+    // the DEM and LibTorch share, and on two cores each wake-up preempts one of the team. S2's
+    // first 1 s with GridSort: 5,442 involuntary context switches against 23,706, frame time p99
+    // 5.5 against 6.4 ms, the same commands (docs/performance.md, 2026-12-24).
+    cv::setNumThreads(0);
     AlgorithmContext ctx;
     ctx.machine = &sim_.machine();
     ctx.image = sim_.image();
