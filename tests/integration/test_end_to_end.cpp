@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -74,7 +75,8 @@ TEST_F(IntegrationEndToEnd, SortsAndAKilledRunResumesExactly) {
   EXPECT_GT(r["activations"]["executed"].get<long>(), 0);
   // Every algorithm's frames are timed by the loop: mean, 99th percentile, frames over the budget.
   const auto& as = r["algorithm_statistics"];
-  for (const char* k : {"frame_ms_mean", "frame_ms_p99", "frame_ms_max", "late_frames", "latency_ms"})
+  for (const char* k : {"frame_ms_mean", "frame_ms_p50", "frame_ms_p90", "frame_ms_p99", "frame_ms_max",
+                        "late_frames", "latency_ms"})
     EXPECT_TRUE(as.contains(k)) << k << " missing in " << as.dump();
   EXPECT_GT(as["frame_ms_mean"].get<double>(), 0.0);
   EXPECT_LE(as["frame_ms_p99"].get<double>(), as["frame_ms_max"].get<double>());
@@ -88,6 +90,24 @@ TEST_F(IntegrationEndToEnd, SortsAndAKilledRunResumesExactly) {
                         "air/air_log.csv"})
     EXPECT_TRUE(fs::exists(full_ / f)) << f;
   EXPECT_FALSE(fs::exists(full_ / "checkpoint")) << "a finished run keeps no checkpoint";
+  // Every processed frame's time, one line each: as many as the frames the algorithm saw.
+  {
+    std::ifstream in(full_ / "algorithm_frames.csv");
+    std::string line;
+    std::getline(in, line);
+    EXPECT_EQ(line, "frame,frame_ms");
+    long rows = 0;
+    double max_ms = 0.0;
+    while (std::getline(in, line)) {
+      const auto comma = line.find(',');
+      ASSERT_NE(comma, std::string::npos) << line;
+      EXPECT_EQ(std::stol(line.substr(0, comma)), rows);
+      max_ms = std::max(max_ms, std::stod(line.substr(comma + 1)));
+      ++rows;
+    }
+    EXPECT_EQ(rows, r["frames"].get<long>());
+    EXPECT_NEAR(max_ms, as["frame_ms_max"].get<double>(), 1e-3);
+  }
   // The air's log: steps of coupling.idle_interval (5 ms) before the first particle reaches the air,
   // and jet steps convected in sub-steps (air.time_step.advection_cfl).
   {
