@@ -110,7 +110,8 @@ PairedComparison compare_paired(const PairedTable& t, double z) {
 std::string paired_statistics_method() {
   return "Rates: 95 % Wilson score intervals on counts pooled over seeds (particles treated as "
          "independent trials). Paired differences between two algorithms use only particles that "
-         "both runs of the same scenario and seed evaluated (same id; lost or unsettled particles "
+         "both runs of the same scenario and seed evaluated (the k-th particle of each class in "
+         "both, which the feeder draws from the class's own stream; lost or unsettled particles "
          "left out); difference of rates with Newcombe's (1998) hybrid score interval for paired "
          "proportions (method 10); p-value from McNemar's exact test (two-sided binomial test on "
          "the discordant pairs).";
