@@ -122,13 +122,19 @@ std::string kinematics_mismatch(const ModelGeometry& t, double belt_speed, doubl
                   off > 0 ? "late" : "early");
     d += b;
   }
-  if (t.mass_flow > 0.0 && mass_flow > 0.0 &&
-      (mass_flow > 1.25 * t.mass_flow || mass_flow < t.mass_flow / 1.25)) {
+  const double lo = t.mass_flow_min > 0.0 ? t.mass_flow_min : t.mass_flow,
+               hi = t.mass_flow_max > 0.0 ? t.mass_flow_max : t.mass_flow;
+  if (lo > 0.0 && mass_flow > 0.0 && (mass_flow > 1.25 * hi || mass_flow < lo / 1.25)) {
+    const double ref = mass_flow > hi ? hi : lo;
+    char trained[64];
+    if (hi > lo * (1.0 + 1e-9))
+      std::snprintf(trained, sizeof trained, "%.4g-%.4g g/s", 1e3 * lo, 1e3 * hi);
+    else
+      std::snprintf(trained, sizeof trained, "%.4g g/s", 1e3 * lo);
     std::snprintf(b, sizeof b,
-                  "\n  mass flow: trained %.4g g/s, this scenario %.4g g/s (%.2gx): particles touch "
+                  "\n  mass flow: trained %s, this scenario %.4g g/s (%.2gx): particles touch "
                   "and hide one another %s often than in training",
-                  1e3 * t.mass_flow, 1e3 * mass_flow, mass_flow / t.mass_flow,
-                  mass_flow > t.mass_flow ? "more" : "less");
+                  trained, 1e3 * mass_flow, mass_flow / ref, mass_flow > hi ? "more" : "less");
     d += b;
   }
   return d;

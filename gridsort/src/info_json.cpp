@@ -204,6 +204,7 @@ json to_json(const ModelInfo& m) {
               {"frame_interval_s", g.frame_interval},
               {"belt_speed_m_per_s", g.belt_speed},
               {"mass_flow_kg_per_s", g.mass_flow},
+              {"mass_flow_range_kg_per_s", {g.mass_flow_min, g.mass_flow_max}},
               {"class_names", g.class_names},
               {"class_eject", g.class_eject},
               {"standardisation", to_json(g.standardisation)},
@@ -235,6 +236,14 @@ ModelInfo model_info_from_json(const json& j, const std::string& what) {
   m.geometry.frame_interval = get<double>(g, "frame_interval_s", what);
   m.geometry.belt_speed = get<double>(g, "belt_speed_m_per_s", what);
   m.geometry.mass_flow = g.value("mass_flow_kg_per_s", 0.0);  // absent in models before 2026-12-23
+  m.geometry.mass_flow_min = m.geometry.mass_flow_max = m.geometry.mass_flow;
+  if (g.contains("mass_flow_range_kg_per_s")) {  // absent in models before 2026-12-24
+    const auto r = get<std::vector<double>>(g, "mass_flow_range_kg_per_s", what);
+    if (r.size() != 2 || r[0] > r[1])
+      throw std::runtime_error(what + ": geometry.mass_flow_range_kg_per_s: expected [lowest, highest]");
+    m.geometry.mass_flow_min = r[0];
+    m.geometry.mass_flow_max = r[1];
+  }
   m.geometry.class_names = get<std::vector<std::string>>(g, "class_names", what);
   m.geometry.class_eject = get<std::vector<bool>>(g, "class_eject", what);
   m.geometry.standardisation = standardisation_from_json(field(g, "standardisation", what));

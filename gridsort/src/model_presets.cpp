@@ -223,6 +223,7 @@ ModelGeometry model_geometry(const DatasetInfo& d) {
   g.frame_interval = d.frame_interval;
   g.belt_speed = d.belt_speed;
   g.mass_flow = d.mass_flow;
+  g.mass_flow_min = g.mass_flow_max = d.mass_flow;
   g.class_names = d.class_names;
   g.class_eject = d.class_eject;
   g.standardisation = d.standardisation;

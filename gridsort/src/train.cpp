@@ -223,6 +223,15 @@ TrainReport train(const TrainOptions& o_in) {
   mi.geometry = model_geometry(di);
   mi.trained_for = o.mode;
   mi.warmup_frames = W;
+  if (!o.init_path.empty()) {
+    // The weights carry what the --init model learnt: its feeds stay in the range it serves.
+    const ModelGeometry before = Model::load(o.init_path, o.device).info().geometry;
+    auto& g = mi.geometry;
+    if (before.mass_flow_min > 0.0 && g.mass_flow > 0.0) {
+      g.mass_flow_min = std::min(g.mass_flow_min, before.mass_flow_min);
+      g.mass_flow_max = std::max(g.mass_flow_max, before.mass_flow_max);
+    }
+  }
   const std::vector<int> items = o.mode == RunMode::window
                                      ? [&] {
                                          std::vector<int> v = data.window_samples(Split::train);

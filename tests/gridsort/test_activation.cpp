@@ -296,6 +296,18 @@ TEST(GridsortAlgorithm, AnotherFeedIsNamedWithHowMuchItDiffers) {
   EXPECT_EQ(loaded.find("belt speed"), std::string::npos) << loaded;
   t.mass_flow = 0.0;  // a model that does not record it
   EXPECT_EQ(kinematics_mismatch(t, 1.1, 0.5), "");
+  // A model fine-tuned (--init) on a denser feed serves the range of both, and 1.25x beyond.
+  t.mass_flow = 0.4;
+  t.mass_flow_min = 0.1;
+  t.mass_flow_max = 0.4;
+  EXPECT_EQ(kinematics_mismatch(t, 1.1, 0.1), "");
+  EXPECT_EQ(kinematics_mismatch(t, 1.1, 0.25), "");
+  EXPECT_EQ(kinematics_mismatch(t, 1.1, 0.5), "");
+  const std::string above = kinematics_mismatch(t, 1.1, 0.6);
+  EXPECT_NE(above.find("mass flow: trained 100-400 g/s, this scenario 600 g/s (1.5x)"), std::string::npos) << above;
+  const std::string below = kinematics_mismatch(t, 1.1, 0.05);
+  EXPECT_NE(below.find("trained 100-400 g/s, this scenario 50 g/s (0.5x)"), std::string::npos) << below;
+  EXPECT_NE(below.find("less often"), std::string::npos) << below;
 }
 
 // The belt-speed correction: at 1.3 m/s a model trained at 1.1 places each particle

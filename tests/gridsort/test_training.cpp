@@ -1,5 +1,6 @@
 #include "tiny_data.hpp"
 
+#include "sortsim/gridsort/deployment.hpp"
 #include "sortsim/gridsort/evaluation.hpp"
 #include "sortsim/gridsort/training.hpp"
 
@@ -144,6 +145,46 @@ TEST(GridsortTraining, FineTuningStartsFromTheGivenModelAndStrideSetsTheSequence
     fs::remove(p);
     fs::remove(p + ".checkpoint");
   }
+}
+
+// A model fine-tuned on a denser feed records the feeds of both trainings, so that a run at either
+// load is not warned about and one beyond both is.
+TEST(GridsortTraining, FineTuningKeepsTheRangeOfFeedsTrainedOn) {
+  const std::string sparse = tiny::temp_dir("train_feed_sparse"), dense = tiny::temp_dir("train_feed_dense");
+  tiny::write_tiny_dataset(sparse, 300, 5, 0.1);
+  tiny::write_tiny_dataset(dense, 300, 6, 0.4);
+  const std::string base = tiny::temp_dir("train_feed_base") + ".model";
+  const std::string tuned = tiny::temp_dir("train_feed_tuned") + ".model";
+  TrainOptions o = tiny_options(sparse, base);
+  o.mode = RunMode::window;
+  o.epochs = 1;
+  o.max_batches_per_epoch = 1;
+  o.validation_frames = 10;
+  train(o);
+  const ModelGeometry g0 = Model::load(base).info().geometry;
+  EXPECT_DOUBLE_EQ(g0.mass_flow_min, 0.1);
+  EXPECT_DOUBLE_EQ(g0.mass_flow_max, 0.1);
+  o.data_dir = dense;
+  o.out_path = tuned;
+  o.init_path = base;
+  train(o);
+  const ModelGeometry g = Model::load(tuned).info().geometry;
+  EXPECT_DOUBLE_EQ(g.mass_flow, 0.4);
+  EXPECT_DOUBLE_EQ(g.mass_flow_min, 0.1);
+  EXPECT_DOUBLE_EQ(g.mass_flow_max, 0.4);
+  EXPECT_EQ(kinematics_mismatch(g, 0.0, 0.1), "");
+  EXPECT_EQ(kinematics_mismatch(g, 0.0, 0.5), "");
+  EXPECT_NE(kinematics_mismatch(g, 0.0, 0.6).find("trained 100-400 g/s"), std::string::npos);
+  // Trained afresh on the dense feed alone: that feed only.
+  o.init_path.clear();
+  train(o);
+  EXPECT_DOUBLE_EQ(Model::load(tuned).info().geometry.mass_flow_min, 0.4);
+  for (const auto& p : {base, tuned}) {
+    fs::remove(p);
+    fs::remove(p + ".checkpoint");
+  }
+  fs::remove_all(sparse);
+  fs::remove_all(dense);
 }
 
 TEST(GridsortTraining, BadOptionsAreRefused) {

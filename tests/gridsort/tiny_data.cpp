@@ -49,8 +49,10 @@ std::string temp_dir(const std::string& name) {
   return p.string();
 }
 
-DatasetInfo write_tiny_dataset(const std::string& dir, int frames, std::uint64_t seed) {
-  DatasetWriter w(dir, tiny_info(), true);
+DatasetInfo write_tiny_dataset(const std::string& dir, int frames, std::uint64_t seed, double mass_flow) {
+  DatasetInfo info = tiny_info();
+  info.mass_flow = mass_flow;
+  DatasetWriter w(dir, info, true);
   SyntheticBelt belt(tiny_belt(seed));
   cv::Mat rgb, labels;
   for (int f = 0; f < frames; ++f) {

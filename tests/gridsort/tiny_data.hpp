@@ -16,7 +16,8 @@ namespace sortsim::gridsort::tiny {
 SyntheticBeltSettings tiny_belt(std::uint64_t seed = 1);
 DatasetInfo tiny_info();
 // Writes `frames` frames of the tiny belt into `dir` (replacing what was there).
-DatasetInfo write_tiny_dataset(const std::string& dir, int frames, std::uint64_t seed = 1);
+DatasetInfo write_tiny_dataset(const std::string& dir, int frames, std::uint64_t seed = 1,
+                               double mass_flow = 0.0);  // kg/s recorded (0: unknown)
 // A model small enough to train in seconds on the tiny data.
 ModelSpec tiny_spec(int classes = 3);
 ModelInfo tiny_model_info(const DatasetInfo& data, RunMode mode = RunMode::window);

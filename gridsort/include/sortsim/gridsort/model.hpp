@@ -74,6 +74,9 @@ struct ModelGeometry {
   double frame_interval = 0.0;  // s
   double belt_speed = 0.0;      // m/s
   double mass_flow = 0.0;       // kg/s of the training feed (0: unknown, models before 2026-12-23)
+  // kg/s: the lowest and highest feed the weights were trained on, through every --init before
+  // (both mass_flow where a model records no range).
+  double mass_flow_min = 0.0, mass_flow_max = 0.0;
   std::vector<std::string> class_names;
   std::vector<bool> class_eject;
   Standardisation standardisation;
