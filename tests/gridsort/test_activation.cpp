@@ -340,8 +340,12 @@ TEST(GridsortAlgorithm, TheDefaultModelIsThereStreamsAndRecordsItsFeed) {
   EXPECT_EQ(m.info().trained_for, RunMode::streaming);
   EXPECT_EQ(m.info().spec.preset, "fast");
   EXPECT_NEAR(m.info().geometry.belt_speed, 1.1, 1e-9);     // scenarios/training.yaml (S1's belt)
-  EXPECT_NEAR(m.info().geometry.mass_flow, 0.1, 1e-9);      // 70 + 30 g/s
+  // Trained at 100 g/s (scenarios/training.yaml), fine-tuned at 400 (training-dense.yaml).
+  EXPECT_NEAR(m.info().geometry.mass_flow_min, 0.1, 1e-9);
+  EXPECT_NEAR(m.info().geometry.mass_flow_max, 0.4, 1e-9);
   EXPECT_NEAR(m.info().geometry.frame_interval, 0.005, 1e-12);
-  EXPECT_EQ(kinematics_mismatch(m.info().geometry, 1.1, 0.1), "");
-  EXPECT_NE(kinematics_mismatch(m.info().geometry, 1.1, 0.5).find("mass flow"), std::string::npos);
+  EXPECT_EQ(kinematics_mismatch(m.info().geometry, 1.1, 0.1), "");  // S1
+  EXPECT_EQ(kinematics_mismatch(m.info().geometry, 1.1, 0.5), "");  // S2
+  EXPECT_NE(kinematics_mismatch(m.info().geometry, 1.1, 0.7).find("mass flow"), std::string::npos);
+  EXPECT_NE(kinematics_mismatch(m.info().geometry, 1.1, 0.05).find("mass flow"), std::string::npos);
 }
