@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <optional>
 #include <filesystem>
 #include <sstream>
 #include <stdexcept>
@@ -223,9 +224,11 @@ TrainReport train(const TrainOptions& o_in) {
   mi.geometry = model_geometry(di);
   mi.trained_for = o.mode;
   mi.warmup_frames = W;
+  std::optional<Model> init;
   if (!o.init_path.empty()) {
+    init = Model::load(o.init_path, o.device);
     // The weights carry what the --init model learnt: its feeds stay in the range it serves.
-    const ModelGeometry before = Model::load(o.init_path, o.device).info().geometry;
+    const ModelGeometry& before = init->info().geometry;
     auto& g = mi.geometry;
     if (before.mass_flow_min > 0.0 && g.mass_flow > 0.0) {
       g.mass_flow_min = std::min(g.mass_flow_min, before.mass_flow_min);
@@ -251,13 +254,12 @@ TrainReport train(const TrainOptions& o_in) {
   auto& m = *model.impl();
   if (!checkpoint_weights.empty()) {
     weights_from_bytes(m.net, checkpoint_weights, m.device, report.checkpoint_path);
-  } else if (!o.init_path.empty()) {
-    const Model init = Model::load(o.init_path, o.device);
-    if (to_json(init.info().spec) != to_json(mi.spec))
+  } else if (init) {
+    if (to_json(init->info().spec) != to_json(mi.spec))
       throw std::invalid_argument("--init: '" + o.init_path + "' is a different network (" +
-                                  describe(init.info().spec) + ") from the one to train (" +
+                                  describe(init->info().spec) + ") from the one to train (" +
                                   describe(mi.spec) + ")");
-    weights_from_bytes(m.net, weights_to_bytes(init.impl()->net), m.device, o.init_path);
+    weights_from_bytes(m.net, weights_to_bytes(init->impl()->net), m.device, o.init_path);
     info("train: initial weights from '" + o.init_path + "'");
   }
   report.parameters = model.parameter_count();
