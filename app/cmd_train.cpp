@@ -16,7 +16,13 @@ void setup(CLI::App& sub) {
   static gridsort::TrainOptions o;
   static std::string mode = "window";
   static long long seed = 1;
-  sub.add_option("--data", o.data_dir, "Data set folder (made by sortsim dataset)")->required();
+  static std::vector<std::string> data_dirs;
+  sub.add_option("--data", data_dirs,
+                 "Data set folder (made by sortsim dataset); repeat it to train on several together "
+                 "(e.g. a sparse and a dense feed: same camera, classes and belt speed; the first "
+                 "gives the standardisation)")
+      ->required()
+      ->take_all();
   sub.add_option("--model", o.preset, "Model preset: fast (2-core CPU) or paper (the paper's)")
       ->capture_default_str()
       ->check(check::one_of({"fast", "paper"}));
@@ -56,6 +62,8 @@ void setup(CLI::App& sub) {
                  "Forecasts scored per validation (0: the whole validation split)")->check(check::non_negative());
   sub.callback([] {
     run_guarded("train", [] {
+      o.data_dir = data_dirs.front();
+      o.more_data_dirs.assign(data_dirs.begin() + 1, data_dirs.end());
       o.mode = gridsort::run_mode(mode);
       o.seed = static_cast<std::uint64_t>(seed);
       const gridsort::TrainReport r = gridsort::train(o);

@@ -6,8 +6,9 @@
 #
 # Default: S1 with predictive tracking for FEED_S seconds of feeding (1 s; 0.3 s with
 # SORTSIM_BENCH_QUICK=1), drain included, THREADS OpenMP threads (1).
-# SORTSIM_BENCH_FULL=1: the whole of S1 and S2 (30 s of feed each). That takes hours on this 2-core
-# machine (S2: ~2.7 h per run on one core), so it is opt-in, and benchmarks/run needs --timeout.
+# SORTSIM_BENCH_FULL=1: the figures of the speed goals, `full_s1` (the whole of S1, 30 s of feed)
+# and `s2_5s` (S2's first 5 s of feed), on THREADS threads (2 there). That takes ~25 min on this
+# 2-core machine, so it is opt-in, and benchmarks/run needs --timeout 3600.
 # SORTSIM_BENCH_RESULTS=DIR[:DIR...]: report runs made earlier (the folders holding their
 # results.json) instead of running anything, e.g. full runs made in the background. Their wall
 # times include whatever else the machine did meanwhile (and any time the run was stopped with
@@ -21,7 +22,7 @@ quick="${SORTSIM_BENCH_QUICK:-0}"
 full="${SORTSIM_BENCH_FULL:-0}"
 FEED_S="${FEED_S:-$([[ "$quick" == 1 ]] && echo 0.3 || echo 1)}"
 ALGORITHM="${ALGORITHM:-predictive_tracking}"
-THREADS="${THREADS:-1}"
+THREADS="${THREADS:-$([[ "$full" == 1 ]] && echo 2 || echo 1)}"
 command -v jq > /dev/null || { echo "bench_full_run: jq missing (scripts/install-deps.sh)" >&2; exit 1; }
 
 # One results.json -> JSON lines. $2: the benchmark's name.
@@ -48,19 +49,22 @@ fi
 [[ -x "$exe" ]] || { echo "bench_full_run: $exe not built (make sortsim)" >&2; exit 1; }
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
+# scenario:feed seconds (empty: the whole feed):bench name (empty: from the case)
 if [[ "$full" == 1 ]]; then
-  cases=("s1:" "s2:")
+  cases=("s1::full_s1" "s2:5:s2_5s")
 else
-  cases=("s1:$FEED_S")
+  cases=("s1:$FEED_S:")
 fi
 for c in "${cases[@]}"; do
-  scenario="${c%%:*}" feed="${c#*:}"
-  args=(run "$root/scenarios/$scenario.yaml" --algorithm "$ALGORITHM" --out "$work/$scenario" -q)
-  name="run_${scenario}_${ALGORITHM}_t${THREADS}"
-  if [[ -n "$feed" ]]; then
-    args+=(--duration "$feed")
-    name+="_feed${feed}s"
+  IFS=: read -r scenario feed name <<< "$c"
+  args=(run "$root/scenarios/$scenario.yaml" --algorithm "$ALGORITHM" --seed 1 --out "$work/$scenario" -q)
+  if [[ -z "$name" ]]; then
+    name="run_${scenario}_${ALGORITHM}_t${THREADS}"
+    [[ -n "$feed" ]] && name+="_feed${feed}s"
+  else
+    name+="_${ALGORITHM}_t${THREADS}"
   fi
+  [[ -n "$feed" ]] && args+=(--duration "$feed")
   OMP_NUM_THREADS="$THREADS" "$exe" "${args[@]}" >&2
   report "$work/$scenario" "$name"
 done

@@ -91,10 +91,12 @@ void set_learning_rate(torch::optim::Adam& opt, double lr) {
   for (auto& g : opt.param_groups()) static_cast<torch::optim::AdamOptions&>(g.options()).lr(lr);
 }
 
-json options_json(const TrainOptions& o, const Dataset& data, const ModelSpec& spec) {
+json options_json(const TrainOptions& o, const Dataset& data, int data_frames,
+                  const ModelSpec& spec) {
   return {{"data_dir", o.data_dir},
+          {"more_data_dirs", o.more_data_dirs},
           {"spec", to_json(spec)},
-          {"data_frames", data.frame_count()},
+          {"data_frames", data_frames},
           {"data_source", data.info().source + ":" + data.info().source_path},
           {"data_targets", data.info().targets},
           {"preset", o.preset},
@@ -154,6 +156,35 @@ std::string take_blob(const std::string& bytes, std::size_t& pos, const std::str
   return s;
 }
 
+// A data set trained on beside the first must feed the same network the same way.
+void check_compatible(const DatasetInfo& a, const std::string& a_dir, const DatasetInfo& b,
+                      const std::string& b_dir) {
+  auto differ = [&](const std::string& what, const std::string& va, const std::string& vb) {
+    throw std::invalid_argument("--data: '" + b_dir + "' cannot be trained on with '" + a_dir +
+                                "': its " + what + " is " + vb + ", expected " + va + " as there");
+  };
+  auto num = [](double x) { return config::format_double(x); };
+  if (a.image.width_px != b.image.width_px || a.image.height_px != b.image.height_px)
+    differ("camera image", std::to_string(a.image.width_px) + " x " + std::to_string(a.image.height_px) + " px",
+           std::to_string(b.image.width_px) + " x " + std::to_string(b.image.height_px) + " px");
+  if (a.input_frames != b.input_frames)
+    differ("input_frames", std::to_string(a.input_frames), std::to_string(b.input_frames));
+  if (a.horizon_frames != b.horizon_frames)
+    differ("horizon_frames", std::to_string(a.horizon_frames), std::to_string(b.horizon_frames));
+  if (a.class_names != b.class_names) {
+    auto join = [](const std::vector<std::string>& v) {
+      std::string r;
+      for (const auto& x : v) r += (r.empty() ? "" : ", ") + x;
+      return r;
+    };
+    differ("classes", join(a.class_names), join(b.class_names));
+  }
+  if (std::fabs(a.frame_interval - b.frame_interval) > 1e-12 * a.frame_interval)
+    differ("frame interval", num(a.frame_interval) + " s", num(b.frame_interval) + " s");
+  if (std::fabs(a.belt_speed - b.belt_speed) > 1e-9)
+    differ("belt speed", num(a.belt_speed) + " m/s", num(b.belt_speed) + " m/s");
+}
+
 }  // namespace
 
 TrainReport train(const TrainOptions& o_in) {
@@ -165,8 +196,17 @@ TrainReport train(const TrainOptions& o_in) {
   if (!(o.learning_rate > 0)) throw std::invalid_argument("--lr must be > 0");
   if (!(o.lr_decay > 0 && o.lr_decay <= 1)) throw std::invalid_argument("--lr-decay must be in (0, 1]");
   check_device(o.device);
-  const Dataset data = Dataset::open(o.data_dir);
+  std::vector<Dataset> sets;
+  std::vector<std::string> dirs{o.data_dir};
+  dirs.insert(dirs.end(), o.more_data_dirs.begin(), o.more_data_dirs.end());
+  for (const auto& d : dirs) {
+    sets.push_back(Dataset::open(d));
+    if (sets.size() > 1) check_compatible(sets.front().info(), o.data_dir, sets.back().info(), d);
+  }
+  const Dataset& data = sets.front();
   const DatasetInfo& di = data.info();
+  int data_frames = 0;
+  for (const auto& d : sets) data_frames += d.frame_count();
   TrainReport report;
   report.model_path = o.out_path;
   report.checkpoint_path = o.out_path + ".checkpoint";
@@ -186,11 +226,12 @@ TrainReport train(const TrainOptions& o_in) {
     checkpoint_weights = take_blob(bytes, pos, report.checkpoint_path);
     checkpoint_optimizer = take_blob(bytes, pos, report.checkpoint_path);
     const json& so = checkpoint_header.at("options");
-    if (so.at("data_frames").get<int>() != data.frame_count())
-      throw std::invalid_argument("--resume: the checkpoint was trained on a data set of " +
+    if (so.at("data_frames").get<int>() != data_frames)
+      throw std::invalid_argument("--resume: the checkpoint was trained on data of " +
                                   std::to_string(so.at("data_frames").get<int>()) +
-                                  " frames, '" + o.data_dir + "' holds " +
-                                  std::to_string(data.frame_count()));
+                                  " frames, '" + o.data_dir + "'" +
+                                  (sets.size() > 1 ? " and the other --data" : "") + " hold " +
+                                  std::to_string(data_frames));
     o.preset = so.at("preset").get<std::string>();
     o.spec = model_spec_from_json(so.at("spec"), report.checkpoint_path);
     o.mode = run_mode(so.at("mode").get<std::string>());
@@ -222,6 +263,11 @@ TrainReport train(const TrainOptions& o_in) {
     mi.spec = model_preset(o.preset, di.classes());
   }
   mi.geometry = model_geometry(di);
+  for (const auto& d : sets) {
+    if (!(d.info().mass_flow > 0.0 && mi.geometry.mass_flow > 0.0)) continue;  // 0: unknown
+    mi.geometry.mass_flow_min = std::min(mi.geometry.mass_flow_min, d.info().mass_flow);
+    mi.geometry.mass_flow_max = std::max(mi.geometry.mass_flow_max, d.info().mass_flow);
+  }
   mi.trained_for = o.mode;
   mi.warmup_frames = W;
   std::optional<Model> init;
@@ -235,18 +281,23 @@ TrainReport train(const TrainOptions& o_in) {
       g.mass_flow_max = std::max(g.mass_flow_max, before.mass_flow_max);
     }
   }
-  const std::vector<int> items = o.mode == RunMode::window
-                                     ? [&] {
-                                         std::vector<int> v = data.window_samples(Split::train);
-                                         for (int& j : v) j -= N - 1;  // first input frame
-                                         return v;
-                                       }()
-                                     : data.sequence_starts(Split::train, L, stride);
-  if (items.empty())
-    throw std::runtime_error("data set '" + o.data_dir + "' has no training " +
-                             (o.mode == RunMode::window ? "windows" : "sequences") + " of " +
-                             std::to_string(L) + " frames + horizon " + std::to_string(P) +
-                             " (too few frames)");
+  // A training item: (data set, first input frame), the sets one after the other.
+  std::vector<std::pair<int, int>> items;
+  for (std::size_t d = 0; d < sets.size(); ++d) {
+    std::vector<int> v;
+    if (o.mode == RunMode::window) {
+      v = sets[d].window_samples(Split::train);
+      for (int& j : v) j -= N - 1;  // first input frame
+    } else {
+      v = sets[d].sequence_starts(Split::train, L, stride);
+    }
+    if (v.empty())
+      throw std::runtime_error("data set '" + dirs[d] + "' has no training " +
+                               (o.mode == RunMode::window ? "windows" : "sequences") + " of " +
+                               std::to_string(L) + " frames + horizon " + std::to_string(P) +
+                               " (too few frames)");
+    for (int j : v) items.emplace_back(static_cast<int>(d), j);
+  }
   report.training_items = static_cast<long long>(items.size());
 
   TorchThreads threads(o.threads);
@@ -277,7 +328,9 @@ TrainReport train(const TrainOptions& o_in) {
     warn("train: the validation split holds no window of N + P = " + std::to_string(N + P) +
          " consecutive frames (validation accuracy is not available); use a longer data set or "
          "fewer --split-blocks in sortsim dataset");
-  const FrameCache cache = cache_split(data, mi.spec, Split::train);
+  // One cache per set; a batch's frames are gathered from them in the batch's order.
+  std::vector<FrameCache> caches;
+  for (const auto& d : sets) caches.push_back(cache_split(d, mi.spec, Split::train));
   const int start_epoch = static_cast<int>(report.epochs.size());
   const long long per_epoch_all = (report.training_items + o.batch_size - 1) / o.batch_size;
   const long long per_epoch =
@@ -291,7 +344,7 @@ TrainReport train(const TrainOptions& o_in) {
     er.learning_rate = o.learning_rate * std::pow(o.lr_decay, epoch);
     set_learning_rate(optimizer, er.learning_rate);
     // A fixed order per (seed, epoch): a resumed run sees the same batches as an unbroken one.
-    std::vector<int> order = items;
+    std::vector<std::pair<int, int>> order = items;
     Rng rng(o.seed, 1000 + static_cast<std::uint64_t>(epoch));
     for (std::size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[rng.below(i)]);
     const auto t0 = std::chrono::steady_clock::now();
@@ -300,17 +353,34 @@ TrainReport train(const TrainOptions& o_in) {
     for (long long b = 0; b < per_epoch; ++b) {
       const std::size_t lo = static_cast<std::size_t>(b) * o.batch_size;
       const std::size_t hi = std::min(order.size(), lo + o.batch_size);
-      std::vector<int64_t> in_slots, t_slots;
-      for (std::size_t k = lo; k < hi; ++k) {
-        for (int t = 0; t < L; ++t) in_slots.push_back(cache.slot[order[k] + t]);
-        for (int t = W - 1; t < L; ++t) t_slots.push_back(cache.slot[order[k] + t + P]);
-      }
       const int64_t B = static_cast<int64_t>(hi - lo);
-      const auto in_idx = torch::tensor(in_slots, torch::kInt64);
-      const auto t_idx = torch::tensor(t_slots, torch::kInt64);
-      const auto x = standardise(cache.inputs.index_select(0, in_idx), di.standardisation, m.device)
+      torch::Tensor in_frames, t_frames;
+      if (caches.size() == 1) {
+        std::vector<int64_t> in_slots, t_slots;
+        for (std::size_t k = lo; k < hi; ++k) {
+          const int first = order[k].second;
+          for (int t = 0; t < L; ++t) in_slots.push_back(caches[0].slot[first + t]);
+          for (int t = W - 1; t < L; ++t) t_slots.push_back(caches[0].slot[first + t + P]);
+        }
+        in_frames = caches[0].inputs.index_select(0, torch::tensor(in_slots, torch::kInt64));
+        t_frames = caches[0].targets.index_select(0, torch::tensor(t_slots, torch::kInt64));
+      } else {
+        std::vector<torch::Tensor> ins, ts;
+        for (std::size_t k = lo; k < hi; ++k) {
+          const FrameCache& c = caches[order[k].first];
+          const int first = order[k].second;
+          std::vector<int64_t> in_slots, t_slots;
+          for (int t = 0; t < L; ++t) in_slots.push_back(c.slot[first + t]);
+          for (int t = W - 1; t < L; ++t) t_slots.push_back(c.slot[first + t + P]);
+          ins.push_back(c.inputs.index_select(0, torch::tensor(in_slots, torch::kInt64)));
+          ts.push_back(c.targets.index_select(0, torch::tensor(t_slots, torch::kInt64)));
+        }
+        in_frames = torch::cat(ins);
+        t_frames = torch::cat(ts);
+      }
+      const auto x = standardise(in_frames, di.standardisation, m.device)
                          .view({B, L, 3, mi.spec.input_height_px, mi.spec.input_width_px});
-      const auto y = cache.targets.index_select(0, t_idx).to(torch::kInt64).to(m.device);
+      const auto y = t_frames.to(torch::kInt64).to(m.device);
       optimizer.zero_grad();
       const auto loss = weighted_cross_entropy(m.net->forward_sequence(x, W - 1), y);
       loss.backward();
@@ -327,8 +397,13 @@ TrainReport train(const TrainOptions& o_in) {
     er.seconds = wall_seconds_since(t0);
     er.seconds_per_batch = er.seconds / per_epoch;
 
-    const Confusion val =
-        evaluate_split(model, data, Split::validation, o.mode, 0, o.validation_frames);
+    Confusion val = evaluate_split(model, data, Split::validation, o.mode, 0, o.validation_frames);
+    for (std::size_t d = 1; d < sets.size(); ++d) {
+      const Confusion more =
+          evaluate_split(model, sets[d], Split::validation, o.mode, 0, o.validation_frames);
+      for (std::size_t r = 0; r < val.counts.size(); ++r)
+        for (std::size_t c = 0; c < val.counts[r].size(); ++c) val.counts[r][c] += more.counts[r][c];
+    }
     er.validation_pixel_accuracy = val.pixel_accuracy();
     er.validation_mean_class_accuracy = val.mean_class_accuracy();
     for (int c = 0; c < static_cast<int>(val.labels.size()); ++c)
@@ -347,14 +422,14 @@ TrainReport train(const TrainOptions& o_in) {
     // Model file and checkpoint after every epoch: a stopped run loses at most one epoch.
     json history = json::array();
     for (const auto& e : report.epochs) history.push_back(epoch_json(e));
-    json training = options_json(o, data, mi.spec);
+    json training = options_json(o, data, data_frames, mi.spec);
     training["epochs_done"] = er.epoch;
     training["history"] = history;
     training["parameters"] = report.parameters;
     mi.training_json = training.dump();
     model.set_info(mi);
     model.save(o.out_path);
-    json header = {{"options", options_json(o, data, mi.spec)}, {"history", history}};
+    json header = {{"options", options_json(o, data, data_frames, mi.spec)}, {"history", history}};
     torch::serialize::OutputArchive oa;
     optimizer.save(oa);
     std::ostringstream os;

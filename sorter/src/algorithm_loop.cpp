@@ -17,10 +17,29 @@ AlgorithmLoop::AlgorithmLoop(double latency, double frame_interval)
     throw std::invalid_argument("AlgorithmLoop: the latency must be a finite number >= 0");
 }
 
+void AlgorithmLoop::plan_around_blocking(double blocking_time) {
+  blocking_time_ = blocking_time > 0.0 ? blocking_time : 0.0;
+}
+
 void AlgorithmLoop::process(SortingAlgorithm& algorithm, const Frame& frame) {
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<Activation> made = algorithm.on_frame(frame);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (blocking_time_ > 0.0) {
+    constexpr double overlap = 1e-4;  // s: enough for the controller to see an overlap
+    for (Activation& a : made) {
+      if (a.nozzle < 0 || !(a.duration > 0.0)) continue;  // the controller refuses it
+      if (static_cast<std::size_t>(a.nozzle) >= last_end_.size()) last_end_.resize(a.nozzle + 1, -1e30);
+      double& last = last_end_[a.nozzle];
+      const double end = a.start_time + a.duration;
+      if (a.start_time > last && a.start_time < last + blocking_time_) {
+        a.start_time = last - overlap;
+        a.duration = end - a.start_time;
+        ++bridged_;
+      }
+      last = std::max(last, end);
+    }
+  }
   frame_ms_.push_back(static_cast<float>(1e3 * seconds));
   if (frame_interval_ > 0.0 && seconds > frame_interval_) ++late_frames_;
   // Handed-out entries are dropped once they are the larger part, so the queue stays short.
@@ -63,7 +82,8 @@ std::vector<std::pair<std::string, double>> AlgorithmLoop::statistics() const {
           {"frame_ms_max", max},
           {"late_frames", static_cast<double>(late_frames_)},
           {"frame_budget_ms", 1e3 * frame_interval_},
-          {"latency_ms", 1e3 * latency_}};
+          {"latency_ms", 1e3 * latency_},
+          {"windows_bridged", static_cast<double>(bridged_)}};
 }
 
 void write_frame_times_csv(const std::vector<float>& frame_ms, const std::string& path) {
@@ -78,7 +98,7 @@ void write_frame_times_csv(const std::vector<float>& frame_ms, const std::string
 }
 
 void AlgorithmLoop::save_state(ArchiveWriter& out) const {
-  out.tag("algorithm_loop");
+  out.tag("algorithm_loop 2");
   out.write<std::uint64_t>(queue_.size() - next_);
   for (std::size_t i = next_; i < queue_.size(); ++i) {
     out.write(queue_[i].due);
@@ -88,10 +108,12 @@ void AlgorithmLoop::save_state(ArchiveWriter& out) const {
   }
   out.write(frame_ms_);
   out.write(late_frames_);
+  out.write(last_end_);
+  out.write(bridged_);
 }
 
 void AlgorithmLoop::load_state(ArchiveReader& in) {
-  in.tag("algorithm_loop");
+  in.tag("algorithm_loop 2");
   queue_.clear();
   next_ = 0;
   const auto n = in.read<std::uint64_t>();
@@ -105,6 +127,8 @@ void AlgorithmLoop::load_state(ArchiveReader& in) {
   }
   in.read(frame_ms_);
   in.read(late_frames_);
+  in.read(last_end_);
+  in.read(bridged_);
 }
 
 }  // namespace sortsim::sorter

@@ -34,7 +34,8 @@ namespace {
 // "SORTSIM" and the format's digit, bumped when the layout changes, so that an older checkpoint is
 // refused by its format rather than misread.
 constexpr std::uint64_t kCheckpointMagicStem = 0x534F525453494D00ull;  // "SORTSIM\0"
-constexpr int kCheckpointFormat = 6;  // 5: before the jet source of the exit's width and ideal's
+constexpr int kCheckpointFormat = 7;  // 6: before algorithm.plan_blocking;
+                                      // 5: before the jet source of the exit's width and ideal's
                                       // blocking plan; 4: before the algorithm's latency queue and frame times;
                                       // 3: before the air's pressure history; 2: before the wall times
 constexpr std::uint64_t kCheckpointMagic = kCheckpointMagicStem + '0' + kCheckpointFormat;
@@ -81,6 +82,8 @@ class Run {
     ctx.class_names = settings_.class_names;
     ctx.blocking_time = settings_.valves.blocking_time;
     ctx.overlap_joins = settings_.valves.command_rule != coupling::ValveSettings::CommandRule::drop;
+    if (settings_.algorithm_plan_blocking && ctx.overlap_joins)
+      algorithm_loop_.plan_around_blocking(ctx.blocking_time);
     algorithm_ = AlgorithmRegistry::get(settings_.algorithm)
                      .create(ctx, algorithm_section(scenario, settings_.algorithm));
     scenario.check_unknown_keys();

@@ -116,6 +116,68 @@ void RunRecorder::write_trajectories_csv(const std::string& path,
   });
 }
 
+nlohmann::ordered_json RunRecorder::missed_ejections(const Simulation& sim) const {
+  // Why particles of a class to eject reached the accept hopper, read from the commands and the
+  // crossings: whether the machine failed them (its nearest valve was open as they crossed the jets
+  // but did not carry them; the valve rule dropped the command that would have covered them) or
+  // the algorithm did (a command on their nozzle, but mistimed; only a neighbour fired; no command).
+  // A command covers a crossing that falls within its window moved by the valve's opening delay;
+  // "mistimed": within one camera frame of that window.
+  const dem::World& w = sim.world();
+  const auto& eject = sim.settings().class_eject;
+  const double delay = sim.controller().settings().opening_delay;
+  const double near = sim.frame_interval();
+  std::vector<std::vector<const CommandRecord*>> by_nozzle(sim.controller().nozzle_count());
+  for (const auto& c : commands_)
+    if (c.nozzle >= 0 && c.nozzle < static_cast<int>(by_nozzle.size()))
+      by_nozzle[c.nozzle].push_back(&c);
+  auto covered = [&](int nozzle, double t, double tol, bool dropped) {
+    if (nozzle < 0 || nozzle >= static_cast<int>(by_nozzle.size())) return false;
+    for (const CommandRecord* c : by_nozzle[nozzle]) {
+      const auto st = static_cast<coupling::CommandStatus>(c->status);
+      const bool was_dropped = st == coupling::CommandStatus::blocked ||
+                               st == coupling::CommandStatus::late ||
+                               st == coupling::CommandStatus::invalid;
+      if (was_dropped != dropped) continue;
+      if (t >= c->start + delay - tol && t <= c->start + c->duration + delay + tol) return true;
+    }
+    return false;
+  };
+  long long total = 0, not_carried = 0, dropped = 0, mistimed = 0, neighbour = 0, none = 0,
+            not_crossed = 0;
+  for (const auto& r : w.records()) {
+    if (!eject[r.class_index] || r.fate != dem::Fate::Absorbed ||
+        w.hopper_names().at(r.hopper) != Machine::accept_hopper)
+      continue;
+    ++total;
+    const Crossing c = r.id < crossings_.size() ? crossings_[r.id] : Crossing{};
+    if (c.time < 0.0) {
+      ++not_crossed;
+      continue;
+    }
+    const int k = sim.machine().nearest_nozzle(c.y);
+    if (c.opening >= 0.5)
+      ++not_carried;
+    else if (covered(k, c.time, 0.0, true))
+      ++dropped;
+    else if (covered(k, c.time, near, false))
+      ++mistimed;
+    else if (covered(k - 1, c.time, 0.0, false) || covered(k + 1, c.time, 0.0, false))
+      ++neighbour;
+    else
+      ++none;
+  }
+  nlohmann::ordered_json m;
+  m["particles"] = total;
+  m["valve_open_not_carried"] = not_carried;
+  m["command_dropped_by_valve_rule"] = dropped;
+  m["command_mistimed"] = mistimed;
+  m["only_neighbour_fired"] = neighbour;
+  m["no_command"] = none;
+  m["never_crossed_nozzle_line"] = not_crossed;
+  return m;
+}
+
 nlohmann::ordered_json RunRecorder::evaluation(const Simulation& sim) const {
   // Positive = a particle that should NOT be ejected (paper, Sec. 6.2).
   struct Tally {
@@ -155,6 +217,7 @@ nlohmann::ordered_json RunRecorder::evaluation(const Simulation& sim) const {
   };
   nlohmann::ordered_json j;
   rates(all, j);
+  j["missed_ejections"] = missed_ejections(sim);
   j["in_flight_at_end"] = all.in_flight;
   j["particles_inserted"] = static_cast<long long>(w.records().size());
   if (window.size() == 2) {

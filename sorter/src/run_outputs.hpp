@@ -48,6 +48,8 @@ class RunRecorder {
   void write_trajectories_csv(const std::string& path, const std::vector<std::string>& names) const;
   // counts, tnr/tpr with Wilson intervals
   nlohmann::ordered_json evaluation(const Simulation& sim) const;
+  // Particles of a class to eject that reached the accept hopper, by cause (results.json).
+  nlohmann::ordered_json missed_ejections(const Simulation& sim) const;
 
  private:
   std::vector<double> last_x_;       // by particle id: x at the previous sample

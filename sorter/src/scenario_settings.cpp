@@ -84,7 +84,8 @@ void read_classes(config::Section root, ScenarioSettings& s) {
   }
 }
 
-std::string read_algorithm_choice(config::Section root, double* latency = nullptr) {
+std::string read_algorithm_choice(config::Section root, double* latency = nullptr,
+                                  bool* plan_blocking = nullptr) {
   auto alg = root.section("algorithm", "The sorting algorithm in the loop and its settings.");
   const std::string name = alg.choice(
       "name", "predictive_tracking", AlgorithmRegistry::names(),
@@ -101,6 +102,15 @@ std::string read_algorithm_choice(config::Section root, double* latency = nullpt
             "results.json (algorithm_statistics.frame_ms_mean, frame_ms_p99, late_frames).",
        config::Range::between(0.0, 1.0)});
   if (latency) *latency = lat;
+  const bool plan = alg.get(
+      "plan_blocking", false,
+      {"", "Any algorithm: a command that would open a nozzle again within the valves' blocking "
+           "time after the previous command the algorithm made for it is moved to start inside "
+           "that one, so that the valve controller joins the two (the valve stays open across the "
+           "gap) instead of dropping it under the paper's rule (Reith-Braun et al. 2023, Sec. 6.2: "
+           "no activation within 3.5 ms of another). No effect under command_rule drop. false: "
+           "commands reach the valves as made, as in the paper; `ideal` plans this way always."});
+  if (plan_blocking) *plan_blocking = plan;
   if (alg.documenting()) {
     for (const auto& n : AlgorithmRegistry::names()) {
       const auto& e = AlgorithmRegistry::get(n);
@@ -166,7 +176,7 @@ ScenarioSettings read_scenario_settings(config::Scenario& scenario) {
   s.coupling = coupling::read_settings(root);
   read_classes(root, s);
   apply_reject_fraction(root, s);
-  s.algorithm = read_algorithm_choice(root, &s.algorithm_latency);
+  s.algorithm = read_algorithm_choice(root, &s.algorithm_latency, &s.algorithm_plan_blocking);
   return s;
 }
 

@@ -30,6 +30,7 @@ class Simulation {
   dem::World& world() { return *world_; }
   const dem::World& world() const { return *world_; }
   coupling::NozzleController& controller() { return *controller_; }
+  const coupling::NozzleController& controller() const { return *controller_; }
   const coupling::ValveArray& valves() const { return *valves_; }
   const ImageGeometry& image() const { return image_; }
   // The air solver (null without `air:`) and the coupling (drag, jets; a plain DEM step when off).

@@ -187,6 +187,58 @@ TEST(GridsortTraining, FineTuningKeepsTheRangeOfFeedsTrainedOn) {
   fs::remove_all(dense);
 }
 
+// Two data sets trained on together (a sparse and a dense feed): every item of both is drawn once
+// per epoch, the model serves the range of both feeds, and a set that would feed the network
+// differently is refused with what differs.
+TEST(GridsortTraining, SeveralDataSetsAreTrainedOnTogether) {
+  const std::string sparse = tiny::temp_dir("train_mix_sparse"), dense = tiny::temp_dir("train_mix_dense");
+  tiny::write_tiny_dataset(sparse, 300, 5, 0.1);
+  tiny::write_tiny_dataset(dense, 200, 6, 0.4);
+  const std::string out = tiny::temp_dir("train_mix") + ".model";
+  TrainOptions o = tiny_options(sparse, out);
+  o.epochs = 1;
+  o.max_batches_per_epoch = 2;
+  o.validation_frames = 10;
+  const long long alone_sparse = train(o).training_items;
+  o.data_dir = dense;
+  const long long alone_dense = train(o).training_items;
+  o.data_dir = sparse;
+  o.more_data_dirs = {dense};
+  const TrainReport r = train(o);
+  EXPECT_EQ(r.training_items, alone_sparse + alone_dense);
+  const ModelGeometry g = Model::load(out).info().geometry;
+  EXPECT_DOUBLE_EQ(g.mass_flow, 0.1);  // the first set's
+  EXPECT_DOUBLE_EQ(g.mass_flow_min, 0.1);
+  EXPECT_DOUBLE_EQ(g.mass_flow_max, 0.4);
+  EXPECT_EQ(kinematics_mismatch(g, 0.0, 0.4), "");
+
+  const std::string other = tiny::temp_dir("train_mix_other");
+  {
+    DatasetInfo info = tiny::tiny_info();
+    info.input_frames = 5;
+    DatasetWriter w(other, info, true);
+    SyntheticBelt belt(tiny::tiny_belt(7));
+    cv::Mat rgb, labels;
+    for (int f = 0; f < 100; ++f) {
+      belt.next(rgb, labels);
+      w.add(rgb, labels, belt.frame(), belt.frame() * 0.005);
+    }
+    w.finish();
+  }
+  o.more_data_dirs = {other};
+  try {
+    train(o);
+    ADD_FAILURE() << "a data set of other input_frames was accepted";
+  } catch (const std::invalid_argument& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(other), std::string::npos) << m;
+    EXPECT_NE(m.find("input_frames is 5, expected 4"), std::string::npos) << m;
+  }
+  fs::remove(out);
+  fs::remove(out + ".checkpoint");
+  for (const auto& d : {sparse, dense, other}) fs::remove_all(d);
+}
+
 TEST(GridsortTraining, BadOptionsAreRefused) {
   TrainOptions o = tiny_options(data_dir(), tiny::temp_dir("train_d") + ".model");
   o.epochs = 0;

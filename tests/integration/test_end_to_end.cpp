@@ -73,6 +73,16 @@ TEST_F(IntegrationEndToEnd, SortsAndAKilledRunResumesExactly) {
   EXPECT_GE(r["tnr"].get<double>(), 0.8) << r.dump();
   EXPECT_GE(r["tpr"].get<double>(), 0.8) << r.dump();
   EXPECT_GT(r["activations"]["executed"].get<long>(), 0);
+  // Every particle to eject that was kept has one cause.
+  {
+    const auto& m = r["missed_ejections"];
+    EXPECT_EQ(m["particles"].get<long>(), c["fp"].get<long>()) << m.dump();
+    long causes = 0;
+    for (const char* k : {"valve_open_not_carried", "command_dropped_by_valve_rule", "command_mistimed",
+                          "only_neighbour_fired", "no_command", "never_crossed_nozzle_line"})
+      causes += m.at(k).get<long>();
+    EXPECT_EQ(causes, m["particles"].get<long>()) << m.dump();
+  }
   // Every algorithm's frames are timed by the loop: mean, 99th percentile, frames over the budget.
   const auto& as = r["algorithm_statistics"];
   for (const char* k : {"frame_ms_mean", "frame_ms_p50", "frame_ms_p90", "frame_ms_p99", "frame_ms_max",

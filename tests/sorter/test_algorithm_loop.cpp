@@ -3,6 +3,8 @@
 // checkpoint carries the held commands and the times.
 #include "sortsim/sorter/algorithm_loop.hpp"
 
+#include "sortsim/coupling/nozzle_array.hpp"
+
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -133,6 +135,49 @@ TEST(SorterAlgorithmLoop, CheckpointCarriesHeldCommandsAndTimes) {
   ASSERT_EQ(da.size(), db.size());
   ASSERT_EQ(da.size(), 3u) << "frames at 0, 5 and 10 ms are due at 20 ms";
   for (std::size_t i = 0; i < da.size(); ++i) EXPECT_EQ(da[i].start_time, db[i].start_time);
+}
+
+namespace {
+// Fires nozzle 0 in every frame for 2 ms starting 10 ms after the frame: with frames 5 ms apart the
+// windows leave gaps of 3 ms, within the paper's blocking time of 3.5 ms.
+class Repeater final : public SortingAlgorithm {
+ public:
+  std::vector<Activation> on_frame(const Frame& f) override { return {{0, f.time + 0.01, 0.002}}; }
+  void save_state(ArchiveWriter&) const override {}
+  void load_state(ArchiveReader&) override {}
+};
+}  // namespace
+
+// Under the paper's rule the controller drops every second of those commands; planned around the
+// blocking, each starts inside the one before and the controller joins them: none dropped, and the
+// valve is commanded open from the first start to the last end.
+TEST(SorterAlgorithmLoop, PlanningAroundTheBlockingJoinsWhatTheRuleWouldDrop) {
+  coupling::ValveSettings v;  // block rule, 3.5 ms
+  for (const bool plan : {false, true}) {
+    Repeater alg;
+    AlgorithmLoop loop(0.0, 0.005);
+    if (plan) loop.plan_around_blocking(v.blocking_time);
+    coupling::NozzleController c(1, v);
+    long long blocked = 0;
+    for (int i = 0; i < 10; ++i) {
+      const Frame f = frame(i, 0.005);
+      loop.process(alg, f);
+      for (const Activation& a : loop.due(f.time))
+        if (c.command({a.nozzle, a.start_time, a.duration}, f.time) == coupling::CommandStatus::blocked)
+          ++blocked;
+    }
+    if (!plan) {
+      EXPECT_EQ(blocked, 5) << "every second command falls 3 ms after the one accepted before";
+      EXPECT_EQ(loop.windows_bridged(), 0);
+    } else {
+      EXPECT_EQ(blocked, 0);
+      EXPECT_EQ(loop.windows_bridged(), 9);
+      EXPECT_TRUE(c.commanded_open(0, 0.0101));
+      EXPECT_TRUE(c.commanded_open(0, 0.031)) << "open across the former gaps";
+      EXPECT_TRUE(c.commanded_open(0, 0.0569));
+      EXPECT_FALSE(c.commanded_open(0, 0.0575));
+    }
+  }
 }
 
 TEST(SorterAlgorithmLoop, NegativeLatencyIsRefused) {

@@ -16,6 +16,11 @@ namespace sortsim::gridsort {
 
 struct TrainOptions {
   std::string data_dir;
+  // Further data sets trained on together with data_dir (the same camera, classes, frame counts
+  // and belt speed), e.g. a sparse and a dense feed: their windows or sequences are drawn in one
+  // shuffled order, validation is summed over all; the model keeps data_dir's standardisation and
+  // records the range of their mass flows.
+  std::vector<std::string> more_data_dirs;
   std::string out_path;          // model file; the checkpoint is out_path + ".checkpoint"
   std::string preset = "fast";   // "fast" | "paper"; empty: `spec` (experiments, tests)
   ModelSpec spec;                // used when preset is empty (its classes are set from the data)

@@ -18,6 +18,12 @@ class AlgorithmLoop {
   // latency: s from a frame to its commands (>= 0); frame_interval: s between camera frames, the
   // budget of one frame's processing.
   AlgorithmLoop(double latency, double frame_interval);
+  // algorithm.plan_blocking: from now on, a command that would open its nozzle again within
+  // blocking_time after the end of the previous command made for that nozzle starts 0.1 ms inside
+  // that one instead (the valve controller joins overlapping commands, so the valve stays open
+  // across the gap rather than the second being dropped). blocking_time <= 0 turns it off.
+  void plan_around_blocking(double blocking_time);
+  long long windows_bridged() const { return bridged_; }
 
   // Runs the algorithm on one frame, timing it, and queues its commands for frame.time + latency.
   void process(SortingAlgorithm& algorithm, const Frame& frame);
@@ -47,6 +53,9 @@ class AlgorithmLoop {
   std::size_t next_ = 0;     // first not yet handed out
   std::vector<float> frame_ms_;
   long long late_frames_ = 0;
+  double blocking_time_ = 0.0;    // > 0: plan around the blocking
+  std::vector<double> last_end_;  // per nozzle: end of the last command made for it (s)
+  long long bridged_ = 0;
 };
 
 // Nearest-rank percentile (q in [0, 1]) of the values; 0 for none.

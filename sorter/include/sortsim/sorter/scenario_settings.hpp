@@ -47,6 +47,7 @@ struct ScenarioSettings {
   std::vector<bool> class_eject;
   std::string algorithm;
   double algorithm_latency = 0.0;    // s from a frame to its commands (algorithm.latency)
+  bool algorithm_plan_blocking = false;  // algorithm.plan_blocking: bridge blocked gaps
   coupling::ValveSettings valves;
   coupling::JetSettings jet;          // sorter.nozzle_array.jet: the nozzles as air inlets
   std::optional<cfd::Settings> air;   // the scenario's `air:`; none: no air solver
