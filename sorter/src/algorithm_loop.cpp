@@ -1,6 +1,7 @@
 #include "sortsim/sorter/algorithm_loop.hpp"
 
 #include "sortsim/core/io.hpp"
+#include "sortsim/sorter/nozzle_selection.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -26,18 +27,9 @@ void AlgorithmLoop::process(SortingAlgorithm& algorithm, const Frame& frame) {
   std::vector<Activation> made = algorithm.on_frame(frame);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (blocking_time_ > 0.0) {
-    constexpr double overlap = 1e-4;  // s: enough for the controller to see an overlap
     for (Activation& a : made) {
       if (a.nozzle < 0 || !(a.duration > 0.0)) continue;  // the controller refuses it
-      if (static_cast<std::size_t>(a.nozzle) >= last_end_.size()) last_end_.resize(a.nozzle + 1, -1e30);
-      double& last = last_end_[a.nozzle];
-      const double end = a.start_time + a.duration;
-      if (a.start_time > last && a.start_time < last + blocking_time_) {
-        a.start_time = last - overlap;
-        a.duration = end - a.start_time;
-        ++bridged_;
-      }
-      last = std::max(last, end);
+      if (bridge_blocked_window(a, blocking_time_, last_end_)) ++bridged_;
     }
   }
   frame_ms_.push_back(static_cast<float>(1e3 * seconds));

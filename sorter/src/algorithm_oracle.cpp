@@ -139,19 +139,8 @@ class Oracle final : public SortingAlgorithm {
   void bridge_blocked_windows(std::vector<Activation>& out, std::size_t from) {
     const double blocking = ctx_.blocking_time;
     if (!(blocking > 0.0) || !ctx_.overlap_joins) return;
-    constexpr double overlap = 1e-4;  // s
-    for (std::size_t i = from; i < out.size(); ++i) {
-      Activation& a = out[i];
-      if (static_cast<std::size_t>(a.nozzle) >= last_end_.size()) last_end_.resize(a.nozzle + 1, -1e30);
-      double& last = last_end_[a.nozzle];
-      const double end = a.start_time + a.duration;
-      if (a.start_time > last && a.start_time < last + blocking) {
-        a.start_time = last - overlap;
-        a.duration = end - a.start_time;
-        ++bridged_;
-      }
-      last = std::max(last, end);
-    }
+    for (std::size_t i = from; i < out.size(); ++i)
+      if (bridge_blocked_window(out[i], blocking, last_end_)) ++bridged_;
   }
 };
 

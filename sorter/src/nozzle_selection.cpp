@@ -76,4 +76,18 @@ bool predict_to_nozzle_line(const Machine& machine, double t, double x, double y
   return true;
 }
 
+bool bridge_blocked_window(Activation& a, double blocking_time, std::vector<double>& last_end) {
+  constexpr double overlap = 1e-4;  // s: enough for the controller to see an overlap
+  if (static_cast<std::size_t>(a.nozzle) >= last_end.size()) last_end.resize(a.nozzle + 1, -1e30);
+  double& last = last_end[a.nozzle];
+  const double end = a.start_time + a.duration;
+  const bool moved = a.start_time > last && a.start_time < last + blocking_time;
+  if (moved) {
+    a.start_time = last - overlap;
+    a.duration = end - a.start_time;
+  }
+  last = std::max(last, end);
+  return moved;
+}
+
 }  // namespace sortsim::sorter

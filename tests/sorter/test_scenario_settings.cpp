@@ -39,8 +39,10 @@ TEST(SorterScenarioSettings, SteadyWindowAndLatencyAreCheckedWithTheirKeys) {
   const auto s = read_s1({"output.steady_window=[0.5, 2.5]", "algorithm.latency=0.005"});
   EXPECT_EQ(s.output.steady_window, (std::vector<double>{0.5, 2.5}));
   EXPECT_DOUBLE_EQ(s.algorithm_latency, 0.005);
+  EXPECT_FALSE(s.algorithm_plan_blocking);  // the paper's algorithms: commands as made
+  EXPECT_TRUE(read_s1({"algorithm.plan_blocking=true"}).algorithm_plan_blocking);
   for (const char* bad : {"output.steady_window=[2.0, 1.0]", "output.steady_window=[1.0]",
-                          "algorithm.latency=-0.001"}) {
+                          "algorithm.latency=-0.001", "algorithm.plan_blocking=maybe"}) {
     try {
       read_s1({bad});
       ADD_FAILURE() << bad << " was taken";

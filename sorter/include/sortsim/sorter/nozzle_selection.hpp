@@ -101,6 +101,12 @@ void append_activations(const Machine& machine, const NozzleRules& rules,
                         const NozzlePrediction& p, double now, std::vector<Activation>& out,
                         std::vector<int>& nozzle_buffer);
 
+// Planning around the valves' blocking: a window that would open its nozzle again within
+// `blocking_time` after the end of the last window planned on it (last_end, per nozzle, grown as
+// needed) starts 0.1 ms inside that one instead, so that the controller joins the two. Updates
+// last_end; true when the window was moved.
+bool bridge_blocked_window(Activation& a, double blocking_time, std::vector<double>& last_end);
+
 // Constant-velocity prediction to the nozzle line from a state at time t: dt = (x_N - x) / vx,
 // y_N = y + vy dt. False when the particle does not move towards the nozzles (vx <= 0).
 bool predict_to_nozzle_line(const Machine& machine, double t, double x, double y, double vx,
