@@ -4,9 +4,14 @@
 // One nozzle fires (the window the KIT rules give the particle) at a lone sand-lime particle
 // (1900 kg/m^3) of 4, 6 and 8 mm passing 0-12.5 mm to its side. The reach is the lateral offset
 // beyond which the particle is no longer carried, found by bisection to 0.8 mm on the scenarios'
-// 4 mm air grid and on a 2 mm grid; the two must agree within 30 %, as the lift does
-// (machine_jet_grid_check). The air and the jets are stepped as in the scenarios (Courant 10.5 in
-// convection sub-steps of 3.5).
+// 4 mm air grid, stepped as in the scenarios (Courant 10.5 in convection sub-steps of 3.5), and on a
+// 2 mm grid stepped at Courant 2 in one step; the two must agree within 30 %, as the lift does
+// (machine_jet_grid_check). Why the reference is finer in time too: at the scenarios' Courant number
+// the 2 mm grid's lift is not converged in its step (a lone 8 mm particle on the axis: 13.9, 22.4,
+// 26.9, 28.4, 27.7, 25.5 mm of lift at Courant 10.5 in one step, 10.5 in sub-steps, 4.5 in sub-steps,
+// 4.5, 2, 1; carrying it needs ~23), while from Courant 4.5 down its reach does not change
+// (docs/results.md, "The jets' sideways reach"); a reference has to be the finer solution in space
+// and in time, and the case tests the scenarios' own steps against it.
 //
 // The jet's mean half-velocity radius r_1/2 across the belt where a particle leaving the belt crosses it
 // (about 2.3 diameters of the effective, momentum-equivalent exit from it) is compared with a round
@@ -33,16 +38,24 @@ using namespace shot;
 
 constexpr double kMaxOffset = 0.0125;  // m: two and a half pitches
 constexpr double kSandLimeDensity = 1900.0;
+constexpr double kReferenceCourant = 2.0;  // the 2 mm grid's, in one step (no convection sub-steps)
 
-bool carried(double d, double cell, double offset) {
+// How a grid is stepped: the scenarios' steps, or the reference's.
+struct Steps {
+  double courant, advection_cfl;
+};
+constexpr Steps kScenarioSteps{kScenarioCourant, kScenarioAdvectionCourant};
+constexpr Steps kReferenceSteps{kReferenceCourant, 0.0};
+
+bool carried(double d, double cell, Steps steps, double offset) {
   Shot s;
   s.d = d;
   s.cell = cell;
   s.y_offset = offset;
   s.single_nozzle = true;
   s.density = kSandLimeDensity;
-  s.courant = kScenarioCourant;
-  s.advection_cfl = kScenarioAdvectionCourant;
+  s.courant = steps.courant;
+  s.advection_cfl = steps.advection_cfl;
   return fly(s).hopper == Machine::reject_hopper;
 }
 
@@ -52,14 +65,14 @@ struct Reach {
 };
 
 // Bisection on the offset between carried (lo) and not carried (hi).
-Reach reach(double d, double cell) {
+Reach reach(double d, double cell, Steps steps) {
   Reach r;
   double lo = 0.0, hi = kMaxOffset;
   auto note = [&](double off, bool c) { r.trace += " " + num(off * 1e3) + (c ? "+" : "-"); };
-  const bool at_axis = carried(d, cell, lo);
+  const bool at_axis = carried(d, cell, steps, lo);
   note(lo, at_axis);
   if (!at_axis) return r;  // not carried even on the axis: reach 0
-  const bool far = carried(d, cell, hi);
+  const bool far = carried(d, cell, steps, hi);
   note(hi, far);
   if (far) {
     r.value = hi;  // at least the scanned range
@@ -67,7 +80,7 @@ Reach reach(double d, double cell) {
   }
   for (int k = 0; k < 4; ++k) {
     const double mid = 0.5 * (lo + hi);
-    const bool c = carried(d, cell, mid);
+    const bool c = carried(d, cell, steps, mid);
     note(mid, c);
     (c ? lo : hi) = mid;
   }
@@ -98,19 +111,20 @@ double half_velocity_radius(const JetProfile& p, double& on_axis) {
 std::vector<validation::Result> jet_reach() {
   std::vector<validation::Result> out;
   for (const double d : {0.004, 0.006, 0.008}) {
-    const Reach coarse = reach(d, 0.004), fine = reach(d, 0.002);
+    const Reach coarse = reach(d, 0.004, kScenarioSteps), fine = reach(d, 0.002, kReferenceSteps);
     // Relative to the fine grid's reach, or to the coarse one's when the fine grid carries the
     // particle nowhere (a reach of 0 against one of 2.7 mm is a miss, not an error of 2.7 mm).
     const double scale = fine.value > 0.0 ? fine.value : coarse.value;
     out.push_back(validation::compare(
         "machine_jet_reach_" + num(d * 1e3) + "mm_4mm_vs_2mm_grid", coarse.value, fine.value, 0.3,
         "a lone sand-lime particle passing one firing nozzle to its side: the lateral offset beyond "
-        "which it is no longer carried over the splitter, on the 4 mm air grid against a grid twice "
-        "as fine",
+        "which it is no longer carried over the splitter, on the 4 mm air grid at the scenarios' "
+        "steps against a grid twice as fine stepped at Courant 2",
         "m", scale,
-        "reach 4 mm grid " + num(coarse.value * 1e3) + " mm (offsets in mm, + carried:" + coarse.trace +
-            "), 2 mm grid " + num(fine.value * 1e3) + " mm (" + fine.trace.substr(1) +
-            "); nozzle pitch 5 mm"));
+        "reach 4 mm grid " + num(coarse.value * 1e3) + " mm (Courant " + num(kScenarioCourant) +
+            " in sub-steps of " + num(kScenarioAdvectionCourant) + "; offsets in mm, + carried:" +
+            coarse.trace + "), 2 mm grid " + num(fine.value * 1e3) + " mm (Courant " +
+            num(kReferenceCourant) + " in one step; " + fine.trace.substr(1) + "); nozzle pitch 5 mm"));
   }
   for (const double cell : {0.004, 0.002}) {
     const JetProfile p = jet_profile(cell, kScenarioCourant, kScenarioAdvectionCourant);

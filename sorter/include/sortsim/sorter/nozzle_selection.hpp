@@ -44,7 +44,7 @@ struct NozzleRules {
   // exit's own width: 2.7, 2.7 and 0 mm (one nozzle does not carry an 8 mm sand-lime particle even
   // on its axis; on a 2 mm grid 3.5, 2.7 and 2.7 mm). Bisection to 0.8 mm.
   std::vector<double> reach_widths = {0.004, 0.006, 0.008};  // m
-  std::vector<double> reach = {0.0027, 0.0027, 0.0};         // m
+  std::vector<double> reach = {0.0027, 0.0027, 0.0027};      // m
   double lead_time = 1.2e-3;       // s: the default valve's opening delay + half its rise
 };
 
