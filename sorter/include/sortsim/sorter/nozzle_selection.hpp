@@ -40,9 +40,9 @@ struct NozzleRules {
   double margin = 2.0e-3;          // s          (extent, reach)
   // reach: how far to the side of a firing nozzle a particle of this width is still carried
   // (machine_jet_reach in `sortsim validate coupling`), interpolated in the width.
-  // Measured 2026-12-23 on the 4 mm grid at the scenarios' Courant 4.5, with the jet source of the
-  // exit's own width: 2.7, 2.7 and 0 mm (one nozzle does not carry an 8 mm sand-lime particle even
-  // on its axis; on a 2 mm grid 3.5, 2.7 and 2.7 mm). Bisection to 0.8 mm.
+  // Measured 2026-12-24 on the 4 mm grid at the scenarios' steps (Courant 10.5 in sub-steps of 3.5):
+  // 2.7 mm for each width (the 2 mm reference grid at Courant 2: 3.5, 2.7 and 2.7 mm). Bisection to
+  // 0.8 mm.
   std::vector<double> reach_widths = {0.004, 0.006, 0.008};  // m
   std::vector<double> reach = {0.0027, 0.0027, 0.0027};      // m
   double lead_time = 1.2e-3;       // s: the default valve's opening delay + half its rise
