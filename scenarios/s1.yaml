@@ -75,9 +75,10 @@ air:                      # the air around the nozzle array and the flight to th
                           # at one step of 9), for about half the cost of three steps (docs/results.md)
     max: 0.005            # s: only while the air is idle (coupling.idle_interval)
   pressure:
-    tolerance: 1.0e-5     # largest |div u| h / U_ref after the projection: 1.3 mm/s of velocity error at
-                          # the jets' 127 m/s; every particle meets the same fate as with tighter
-                          # tolerances, at fewer iterations (docs/results.md)
+    tolerance: 3.0e-5     # largest |div u| h / U_ref after the projection: 4 mm/s of velocity error at
+                          # the jets' 127 m/s. S1's first 4 s (seeds 1, 2): every particle meets the
+                          # same fate as at 1e-5; S2's first 5 s: the same TNR/TPR within their
+                          # intervals (McNemar p = 0.93), 17 % fewer iterations (docs/performance.md)
   open_boundary_inflow: total_pressure  # air drawn in through an open face starts from rest
                           # (p = -rho u^2 / 2 there). With the static pressure held at 0 instead,
                           # a through-flow between open faces costs nothing and grows into a cross

@@ -2,6 +2,7 @@
 //   cfd_bench cavity [--cells N] [--re R] [--scheme S] [--implicit 0|1] [--cfl C] [--steady RATE]
 //   cfd_bench jetbox [--nx N] [--end T]            3D box with a round jet (the icoFoam case)
 //   cfd_bench sorterbox [--duration T] [--dt DT]   the coupled nozzle box with 36 switching jets
+//   cfd_bench stream [--kib N]                    memory bandwidth (STREAM triad) for the roofline
 // Each prints one JSON object per line with the figures; the thread count is OMP_NUM_THREADS.
 #include "validation_cases.hpp"
 
@@ -10,6 +11,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -59,12 +61,45 @@ int cavity(int argc, char** argv) {
 }
 }  // namespace
 
+// The bandwidth side of the air step's roofline: the STREAM triad a = b + s c (McCalpin 1995, counted
+// as 24 bytes per element, no write-allocate) on three arrays of N KiB in all, repeated for at least
+// 0.5 s, best of five, on OMP_NUM_THREADS threads. A 4 mm sorter box's fields are about 0.46 MB
+// each, so the solver's passes stream from the caches; the large set shows the DRAM figure.
+int stream(int argc, char** argv) {
+  const long kib = static_cast<long>(arg(argc, argv, "--kib", 1536));
+  const long n = std::max(1024L, kib * 1024 / 24);
+  std::vector<double> a(n, 0.0), b(n, 1.0), c(n, 2.0);
+  const double scalar = 3.0;
+  double best = 0.0;
+  long reps_done = 0;
+  for (int trial = 0; trial < 5; ++trial) {
+    long reps = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    double el = 0.0;
+    do {
+#pragma omp parallel for schedule(static)
+      for (long i = 0; i < n; ++i) a[i] = b[i] + scalar * c[i];
+      ++reps;
+      el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    } while (el < 0.1);
+    best = std::max(best, 24.0 * static_cast<double>(n) * static_cast<double>(reps) / el);
+    reps_done += reps;
+  }
+  if (a[n / 2] != 7.0) {
+    std::fprintf(stderr, "cfd_bench stream: wrong result %g\n", a[n / 2]);
+    return 1;
+  }
+  std::printf("{\"case\":\"stream_triad\",\"kib\":%ld,\"threads\":%d,\"bytes_per_s\":%.4e,\"repeats\":%ld}\n", kib,
+              omp_get_max_threads(), best, reps_done);
+  return 0;
+}
+
 int jetbox(int argc, char** argv);
 int sorterbox(int argc, char** argv);
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: cfd_bench cavity|jetbox|sorterbox [options]\n");
+    std::fprintf(stderr, "usage: cfd_bench cavity|jetbox|sorterbox|stream [options]\n");
     return 2;
   }
   const std::string what = argv[1];
@@ -72,6 +107,7 @@ int main(int argc, char** argv) {
     if (what == "cavity") return cavity(argc, argv);
     if (what == "jetbox") return jetbox(argc, argv);
     if (what == "sorterbox") return sorterbox(argc, argv);
+    if (what == "stream") return stream(argc, argv);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "cfd_bench: %s\n", e.what());
     return 1;

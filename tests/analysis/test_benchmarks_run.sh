@@ -103,5 +103,17 @@ SORTSIM_BENCH_HOST="other cpu, 2 cores" "$run" --bench-dir "$tmp/good" --build-d
   --baseline "$tmp/base_other.jsonl" > "$tmp/out5" 2> /dev/null || true
 check "the same host is judged" slower "$(jq -r 'select(.metric == "n400") | .status' "$tmp/out5")"
 
+# benchmarks/table: a saved run as one Markdown table, numbers to three significant digits.
+table="$(dirname "$run")/table"
+"$table" "$tmp/out5" > "$tmp/table.md"
+check "table: one row per figure" 3 "$(grep -c '^| good ' "$tmp/table.md")"
+check "table: host in the head" 1 "$(grep -c '^Host: other cpu, 2 cores' "$tmp/table.md")"
+check "table: the median with its range" 1 "$(grep -c '| n400 | [0-9.]* ([0-9.]*-[0-9.]*) | ms |' "$tmp/table.md")"
+set +e
+"$table" "$tmp/nonexistent" > /dev/null 2>&1
+rc_tab=$?
+set -e
+check "table: unreadable file is refused" 2 "$rc_tab"
+
 echo "$passes passed, $fails failed"
 exit $((fails > 0))
