@@ -32,8 +32,12 @@ double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+// The size is part of the metric's name: benchmarks/run takes the median per (bench, metric), so
+// figures of different sizes under one name would be pooled.
 void line(const char* metric, int n, double value, const char* unit, const char* peer = nullptr,
           double peer_value = 0.0, const std::string& extra = "") {
+  const std::string named = std::string(metric) + "_n" + std::to_string(n);
+  metric = named.c_str();
   if (peer)
     std::printf(
         "{\"bench\": \"sorter_assignment\", \"metric\": \"%s\", \"value\": %.6g, \"unit\": \"%s\", "

@@ -29,8 +29,11 @@ double cpu_seconds() {
   return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 
+// The load is part of the metric's name: benchmarks/run takes the median per (bench, metric).
 void line(const char* metric, int particles, double value, const char* unit,
           const std::string& extra = "") {
+  const std::string named = std::string(metric) + "_p" + std::to_string(particles);
+  metric = named.c_str();
   std::printf(
       "{\"bench\": \"sorter_frame_408x293\", \"metric\": \"%s\", \"value\": %.6g, \"unit\": \"%s\", "
       "\"peer\": null, \"peer_value\": null, \"ratio\": null, \"particles_in_view\": %d%s}\n",
