@@ -27,13 +27,7 @@ command -v jq > /dev/null || { echo "bench_full_run: jq missing (scripts/install
 
 # One results.json -> JSON lines. $2: the benchmark's name.
 report() {
-  jq -c --arg bench "$2" '
-    def line($metric; $value; $unit): {bench: $bench, metric: $metric, value: $value, unit: $unit,
-      peer: null, peer_value: null, ratio: null};
-    line("wall_s"; .wall_s.total; "s") + {simulated_s, particles: .particles_inserted},
-    line("real_time_factor"; (.wall_s.total / .simulated_s); "s/s"),
-    (.wall_s | to_entries[] | select(.key != "total" and .key != "before_resume") | line("wall_" + .key + "_s"; .value; "s")),
-    line("tnr"; .tnr; "1"), line("tpr"; .tpr; "1"), line("lost"; .counts.lost; "particles")' "$1/results.json"
+  jq -c --arg bench "$2" --argjson extra '{}' -f "$root/benchmarks/lib/run_figures.jq" "$1/results.json"
 }
 
 if [[ -n "${SORTSIM_BENCH_RESULTS:-}" ]]; then

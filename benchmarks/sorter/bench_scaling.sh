@@ -2,7 +2,7 @@
 # How a run's wall time grows with the load and with threads, so that a sweep can be planned: S1's
 # machine fed at each mass flow for FEED_S seconds (the drain included), predictive tracking, seed 1.
 # One JSON line per run and figure (wall_s and its parts dem/cfd/coupling/render/sorter, the
-# real-time factor, the particles fed), bench "scaling_<flow>g_s_t<threads>"; then, per mass flow run
+# real-time factor, the particles fed, TNR/TPR), bench "scaling_<flow>g_s_t<threads>"; then, per mass flow run
 # on both thread counts, "scaling_<flow>g_s_threads" with the speed-up of two threads over one for the
 # whole run and for the air, the DEM and the coupling.
 #
@@ -45,14 +45,9 @@ for f in $FLOWS; do
     OMP_NUM_THREADS="$t" "$exe" -q run "$root/scenarios/s1.yaml" --algorithm "$ALGORITHM" --seed 1 \
       --duration "$FEED_S" --set feeder.mass_flow="$f" --set output.vtk_interval=0 \
       --set output.checkpoint_interval=0 --out "$out" >&2
-    jq -c --arg bench "scaling_$(g_s "$f")g_s_t$t" --argjson flow "$(g_s "$f")" --argjson t "$t" \
-      --argjson feed "$FEED_S" '
-      def line($metric; $value; $unit): {bench: $bench, metric: $metric, value: $value, unit: $unit,
-        peer: null, peer_value: null, ratio: null, mass_flow_g_s: $flow, threads: $t, feed_s: $feed};
-      line("wall_s"; .wall_s.total; "s") + {simulated_s, particles: .particles_inserted},
-      line("real_time_factor"; (.wall_s.total / .simulated_s); "s/s"),
-      (.wall_s | to_entries[] | select(.key != "total" and .key != "before_resume") |
-        line("wall_" + .key + "_s"; .value; "s"))' "$out/results.json" | tee -a "$lines"
+    jq -c --arg bench "scaling_$(g_s "$f")g_s_t$t" \
+      --argjson extra "{\"mass_flow_g_s\": $(g_s "$f"), \"threads\": $t, \"feed_s\": $FEED_S}" \
+      -f "$root/benchmarks/lib/run_figures.jq" "$out/results.json" | tee -a "$lines"
   done
 done
 
