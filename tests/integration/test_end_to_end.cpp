@@ -171,13 +171,17 @@ TEST_F(IntegrationEndToEnd, SortsAndAKilledRunResumesExactly) {
   auto a = nlohmann::json::parse(read((full_ / "results.json").string()));
   auto b = nlohmann::json::parse(read((cut / "results.json").string()));
   // The wall times cover the whole run, the part before the checkpoint included (the checkpoint
-  // carries them), not only the resumed process. Half of the time to the checkpoint leaves room for
-  // the two processes' start-up (about 0.7 s each under the CI's load) and the polling interval.
+  // carries them), not only the resumed process. Each process's part is bounded below by its own
+  // outside clock, less room for its start-up (about 0.6 s, more under the CI's load): half of the
+  // time to the checkpoint (which also holds the polling interval), 70 % of the resumed process's
+  // (about 5 s), so a total without the carried part falls short by about a second. (Bounding the
+  // total by both clocks at once left 0.06 s of margin in a passing run and failed once in CI.)
   const double total = b["wall_s"]["total"], before = b["wall_s"]["before_resume"];
   const std::string times = b["wall_s"].dump() + " resumed process " + std::to_string(wall_resumed) +
                             " s, checkpoint after " + std::to_string(wall_to_checkpoint) + " s";
   std::printf("wall times: %s\n", times.c_str());  // the margins, in the log of a passing run too
-  EXPECT_GT(total, wall_resumed + 0.5 * wall_to_checkpoint) << times;
+  EXPECT_GT(before, 0.5 * wall_to_checkpoint) << times;
+  EXPECT_GT(total - before, 0.7 * wall_resumed) << times;
   // What was carried is the first process's time, which its outside clock bounds; the rest is the
   // resumed process's, which its outside clock bounds too.
   EXPECT_GT(before, 0.0) << times;
