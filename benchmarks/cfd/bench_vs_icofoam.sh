@@ -5,8 +5,10 @@
 # below 1 is faster for times and slower for rates.
 #   cavity2d_re100_128  lid-driven cavity, 128 x 128, to steady state. icoFoam: dt 0.005 (Courant
 #       0.64), stops when the initial residuals of U and p are below 1e-6 (the set-up of
-#       openfoam/make_cases.sh). sortsim: tvd_van_leer, implicit diffusion, Courant 0.9, stops when
-#       max |du| / dt < 1e-5. Equal accuracy: both max |u - u_Ghia| are printed (Ghia et al. 1982).
+#       openfoam/make_cases.sh). sortsim: tvd_van_leer, Courant 0.9, stops when max |du| / dt < 1e-5;
+#       diffusion in Legendre stages (`air.diffusion: legendre`) on 1 and 2 threads, and implicit
+#       (`cavity2d_re100_128_implicit_t1`, the setting of earlier runs). Equal accuracy: both
+#       max |u - u_Ghia| are printed (Ghia et al. 1982).
 #   jet3d_re100_64x41x41  round laminar jet in a box of 107,584 cells, both dt 0.008 to t = 8 (steady
 #       to 1e-4): wall time, cell-steps/s, and the centreline velocities of both (their difference is
 #       the accuracy check). icoFoam: central differences, GAMG to 1e-6 (relTol 0.05), 2 PISO
@@ -54,13 +56,14 @@ for c in $CASES; do
 case "$c" in
 cavity2d)
   rm -rf "$WORK/cavity2d"; "$here/openfoam/make_cases.sh" "$WORK" cavity2d
-  ours1="$(OMP_NUM_THREADS=1 "$prog" cavity --cells 128 --re 100 --implicit 1 --cfl 0.9)"
+  ours1="$(OMP_NUM_THREADS=1 "$prog" cavity --cells 128 --re 100 --diffusion legendre --cfl 0.9)"
+  ours_implicit="$(OMP_NUM_THREADS=1 "$prog" cavity --cells 128 --re 100 --diffusion implicit --cfl 0.9)"
   ( cd "$WORK/cavity2d"
     blockMesh > log.blockMesh 2>&1
     t0=$(now); "${TUNE[@]}" icoFoam > log.icoFoam 2>&1; t1=$(now)
     awk -v a="$t0" -v b="$t1" 'BEGIN{printf "%.3f\n", b-a}' > wall.txt
     postProcess -dict system/sampleGhia -fields '(U)' -latestTime > log.sample 2>&1 )
-  ours2="$(OMP_NUM_THREADS=2 "$prog" cavity --cells 128 --re 100 --implicit 1 --cfl 0.9)"
+  ours2="$(OMP_NUM_THREADS=2 "$prog" cavity --cells 128 --re 100 --diffusion legendre --cfl 0.9)"
   d="$WORK/cavity2d"
   wall=$(cat "$d/wall.txt")
   steps=$(grep -c '^Time =' "$d/log.icoFoam")
@@ -79,15 +82,17 @@ cavity2d)
     END { printf "%.5f %.5f\n", mu, mv }' "$d"/postProcessing/sampleGhia/*/ghiaU_U.xy "$d"/postProcessing/sampleGhia/*/ghiaV_U.xy)
   read -r peer_eu peer_ev <<< "$err"
   peer_rate=$(awk -v s="$steps" -v w="$wall" 'BEGIN{print 16384*s/w}')
-  for ours in "$ours1" "$ours2"; do
+  for ours in "$ours1" "$ours2" "$ours_implicit"; do
     th=$(jq -r .threads <<< "$ours")
+    name="cavity2d_re100_128_t$th"
+    [[ "$(jq -r .diffusion <<< "$ours")" == implicit ]] && name="cavity2d_re100_128_implicit_t$th"
     x=$(jq -c --argjson ps "$steps" --argjson pt "$tend" --argjson pe "[$peer_eu,$peer_ev]" \
       '{threads, cells, steps, t_end_s, steady, cpu_s, max_abs_err_u_v: [.max_abs_err_u, .max_abs_err_v],
-        peer_steps: $ps, peer_t_end_s: $pt, peer_max_abs_err_u_v: $pe, scheme, implicit_diffusion, cfl,
+        peer_steps: $ps, peer_t_end_s: $pt, peer_max_abs_err_u_v: $pe, scheme, diffusion, cfl,
         criterion: "sortsim: max|du|/dt < 1e-5; icoFoam: initial residuals of U and p < 1e-6"}' <<< "$ours")
-    line "cavity2d_re100_128_t$th" wall_to_steady_s "$(jq .wall_s <<< "$ours")" s "$wall" "$x"
-    line "cavity2d_re100_128_t$th" cell_steps_per_s "$(jq .cell_steps_per_s <<< "$ours")" cell-steps/s "$peer_rate" "$x"
-    line "cavity2d_re100_128_t$th" ghia_max_abs_err "$(jq '[.max_abs_err_u, .max_abs_err_v] | max' <<< "$ours")" \
+    line "$name" wall_to_steady_s "$(jq .wall_s <<< "$ours")" s "$wall" "$x"
+    line "$name" cell_steps_per_s "$(jq .cell_steps_per_s <<< "$ours")" cell-steps/s "$peer_rate" "$x"
+    line "$name" ghia_max_abs_err "$(jq '[.max_abs_err_u, .max_abs_err_v] | max' <<< "$ours")" \
       "lid velocity" "$(awk -v a="$peer_eu" -v b="$peer_ev" 'BEGIN{print (a>b)?a:b}')" "$x"
   done
   ;;

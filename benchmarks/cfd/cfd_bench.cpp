@@ -1,5 +1,5 @@
 // Work for the air-solver benchmarks (benchmarks/cfd/bench_*.sh run it and the peer side by side):
-//   cfd_bench cavity [--cells N] [--re R] [--scheme S] [--implicit 0|1] [--cfl C] [--steady RATE]
+//   cfd_bench cavity [--cells N] [--re R] [--scheme S] [--diffusion explicit|implicit|legendre] [--cfl C] [--steady RATE]
 //   cfd_bench jetbox [--nx N] [--end T]            3D box with a round jet (the icoFoam case)
 //   cfd_bench sorterbox [--duration T] [--dt DT]   the coupled nozzle box with 36 switching jets
 //   cfd_bench stream [--kib N]                    memory bandwidth (STREAM triad) for the roofline
@@ -41,7 +41,14 @@ int cavity(int argc, char** argv) {
   run.cells = static_cast<int>(arg(argc, argv, "--cells", 128));
   run.re = arg(argc, argv, "--re", 100);
   run.scheme = sarg(argc, argv, "--scheme", "tvd_van_leer");
-  run.implicit_diffusion = arg(argc, argv, "--implicit", 1) != 0;
+  const std::string diffusion = sarg(argc, argv, "--diffusion", "implicit");
+  if (diffusion != "explicit" && diffusion != "implicit" && diffusion != "legendre") {
+    std::fprintf(stderr, "cfd_bench cavity: --diffusion expects explicit, implicit or legendre, found '%s'\n",
+                 diffusion.c_str());
+    return 2;
+  }
+  run.diffusion = diffusion == "implicit" ? Diffusion::Implicit
+                  : diffusion == "legendre" ? Diffusion::Legendre : Diffusion::Explicit;
   run.cfl = arg(argc, argv, "--cfl", 0.9);
   run.steady_rate = arg(argc, argv, "--steady", 1e-5);
   run.t_max = arg(argc, argv, "--tmax", 200);
@@ -49,11 +56,11 @@ int cavity(int argc, char** argv) {
   const auto o = validation_cases::run_cavity(run);
   const double cells = static_cast<double>(run.cells) * run.cells;
   std::printf(
-      "{\"case\":\"cavity\",\"cells\":%.0f,\"re\":%g,\"scheme\":\"%s\",\"implicit_diffusion\":%s,\"cfl\":%g,"
+      "{\"case\":\"cavity\",\"cells\":%.0f,\"re\":%g,\"scheme\":\"%s\",\"diffusion\":\"%s\",\"cfl\":%g,"
       "\"threads\":%d,\"steps\":%ld,\"t_end_s\":%.4f,\"steady\":%s,\"wall_s\":%.3f,\"cpu_s\":%.3f,"
       "\"cell_steps_per_s\":%.4g,\"max_abs_err_u\":%.5f,\"max_abs_err_v\":%.5f,\"mean_pressure_iterations\":%.2f,"
       "\"mean_diffusion_iterations\":%.2f,\"max_divergence\":%.2e}\n",
-      cells, run.re, run.scheme.c_str(), run.implicit_diffusion ? "true" : "false", run.cfl,
+      cells, run.re, run.scheme.c_str(), diffusion.c_str(), run.cfl,
       omp_get_max_threads(), o.steps, o.time, o.steady ? "true" : "false", o.wall_seconds, cpu_seconds() - c0,
       cells * o.steps / o.wall_seconds, o.max_error_u, o.max_error_v, o.mean_pressure_iterations,
       o.mean_diffusion_iterations, o.max_divergence);

@@ -19,7 +19,7 @@ void for_plane(const detail::Layout& lay, int d, Fn fn) {
 }
 }  // namespace
 
-void FlowSolver::Impl::fill_ghosts(VelocityField& v) const {
+void FlowSolver::Impl::fill_ghosts(VelocityField& v, int layers) const {
   for (int d = 0; d < 3; ++d) {
     const long sd = lay.s[d];
     const int n = lay.n[d];
@@ -33,14 +33,14 @@ void FlowSolver::Impl::fill_ghosts(VelocityField& v) const {
         if (a == d) {
           for_plane(lay, d, [&](long pl) {
             at(pl, n) = at(pl, 0);
-            for (int m = 1; m <= G; ++m) {
+            for (int m = 1; m <= layers; ++m) {
               at(pl, -m) = at(pl, n - m);
               at(pl, n + m) = at(pl, m);
             }
           });
         } else {
           for_plane(lay, d, [&](long pl) {
-            for (int m = 1; m <= G; ++m) {
+            for (int m = 1; m <= layers; ++m) {
               at(pl, -m) = at(pl, n - m);
               at(pl, n - 1 + m) = at(pl, m - 1);
             }
@@ -55,39 +55,44 @@ void FlowSolver::Impl::fill_ghosts(VelocityField& v) const {
             const int b = side == 0 ? 0 : n;
             const int dir = side == 0 ? 1 : -1;  // towards the interior
             const bool open = state[a][pl + (b + G) * sd] == kOpen;
-            for (int m = 1; m <= G; ++m)
+            for (int m = 1; m <= layers; ++m)
               at(pl, b - dir * m) = open ? at(pl, b) : 2.0 * at(pl, b) - at(pl, b + dir * m);
           }
         });
       } else {
-        for_plane(lay, d, [&](long pl) {
-          for (int side = 0; side < 2; ++side) {
-            const auto& bc = side == 0 ? lo_bc : hi_bc;
-            for (int m = 0; m < G; ++m) {
-              const int gi = side == 0 ? -1 - m : n + m;
-              const int ii = side == 0 ? m : n - 1 - m;
-              const double in = at(pl, ii);
-              double g;
-              switch (bc.type) {
-                case BoundaryType::Wall:
-                case BoundaryType::Inlet: g = 2.0 * bc.velocity[a] - in; break;
-                case BoundaryType::Slip: g = in; break;
-                case BoundaryType::Outlet: {
+        // Tangential components: the condition is fixed per side, so each layer is one plain pass
+        // over the plane (per plane the writes come in the same order as per element: the same
+        // values where a single cell makes a ghost read another).
+        for (int side = 0; side < 2; ++side) {
+          const auto& bc = side == 0 ? lo_bc : hi_bc;
+          for (int m = 0; m < layers; ++m) {
+            const int gi = side == 0 ? -1 - m : n + m;
+            const int ii = side == 0 ? m : n - 1 - m;
+            switch (bc.type) {
+              case BoundaryType::Wall:
+              case BoundaryType::Inlet: {
+                const double twice = 2.0 * bc.velocity[a];
+                for_plane(lay, d, [&](long pl) { at(pl, gi) = twice - at(pl, ii); });
+                break;
+              }
+              case BoundaryType::Outlet:
+                for_plane(lay, d, [&](long pl) {
+                  const double in = at(pl, ii);
                   // Normal velocity at the boundary next to this face (mean of the two d-faces
                   // either side of it along a): air entering takes no tangential velocity with it.
                   const long fb = pl + ((side == 0 ? 0 : n) + G) * sd;
                   const long fb2 = fb - lay.s[a];
                   const double vn = fb2 >= 0 ? 0.5 * (v[d][fb] + v[d][fb2]) : v[d][fb];
                   const bool entering = side == 0 ? vn > 0.0 : vn < 0.0;
-                  g = entering ? -in : in;
-                  break;
-                }
-                default: g = in; break;
-              }
-              at(pl, gi) = g;
+                  at(pl, gi) = entering ? -in : in;
+                });
+                break;
+              default:  // slip and the rest: mirrored
+                for_plane(lay, d, [&](long pl) { at(pl, gi) = at(pl, ii); });
+                break;
             }
           }
-        });
+        }
       }
     }
   }

@@ -19,7 +19,7 @@ namespace {
 // Gershgorin bound of the explicit diffusion operator: nu times the largest diagonal, wall links
 // included. Forward Euler is stable for dt * this <= 1 (and the classic h^2 / (6 nu) on a cube).
 double diffusion_diagonal(const FlowSolver::Impl& s) {
-  if (s.settings.implicit_diffusion || s.nu == 0.0) return 0.0;
+  if (s.nu == 0.0) return 0.0;
   double worst = 0.0;
   for (int a = 0; a < 3; ++a) {
     double diag = 0.0;
@@ -107,11 +107,12 @@ FlowSolver::Impl::Impl(const Settings& s, const std::vector<geometry::Part>& par
     throw std::invalid_argument("air.time_step.cfl = " + config::format_double(cfl_target) +
                                 " exceeds the stability limit " +
                                 config::format_double(advection->cfl_limit()) + " of " + s.convection);
-  diffusion_rate = diffusion_diagonal(*this);
+  viscous_rate = diffusion_diagonal(*this);
+  diffusion_rate = s.diffusion == Diffusion::Explicit ? viscous_rate : 0.0;
   for (const auto& b : settings.boundaries)
     if (b.type == BoundaryType::Wall || b.type == BoundaryType::Inlet)
       boundary_speed = std::max(boundary_speed, b.velocity.norm());
-  if (s.implicit_diffusion && nu > 0.0) {
+  if (s.diffusion == Diffusion::Implicit && nu > 0.0) {
     implicit = std::make_unique<ImplicitDiffusion>();
     implicit->setup(*this);
   }
@@ -207,7 +208,7 @@ void FlowSolver::Impl::do_step(double dt) {
   stats.advection_substeps = substeps;
   if (substeps == 1) {
     advection->advect(*this, dt, ustar);
-    add_diffusion_and_sources(dt, ustar, !implicit);
+    add_diffusion_and_sources(dt, ustar, settings.diffusion == Diffusion::Explicit);
   } else {
     // Each sub-step convects the last one's field and blows the jets into it; diffusion and the
     // sources of the step then act on the field the step started from.
@@ -222,11 +223,13 @@ void FlowSolver::Impl::do_step(double dt) {
       }
     }
     std::swap(u, u_start);
-    add_diffusion_and_sources(dt, ustar, !implicit);
+    add_diffusion_and_sources(dt, ustar, settings.diffusion == Diffusion::Explicit);
   }
   if (implicit) {
     implicit->solve(*this, dt, u_ref, ustar);
     stats.diffusion_iterations = implicit->iterations;
+  } else if (settings.diffusion == Diffusion::Legendre && nu > 0.0) {
+    stats.diffusion_iterations = diffuse_legendre(dt, ustar);
   }
   if (substeps == 1) apply_patch_sources(dt, ustar);
   // Outlets: the predicted boundary velocity continues the interior one (zero gradient).

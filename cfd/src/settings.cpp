@@ -99,11 +99,15 @@ Settings read_settings(config::Section root) {
       {"", "Convection scheme: tvd_* (bounded, explicit, Courant number <= 1; van Leer, minmod, "
            "superbee, MC limiters), upwind, or semi_lagrangian / semi_lagrangian_maccormack (stable at any "
            "Courant number; the MacCormack variant is second order)."});
-  st.implicit_diffusion =
-      air.choice("diffusion", "explicit", {"explicit", "implicit"},
-                 {"", "Viscous term: explicit (time step limited to about h^2 / (6 nu)) or implicit (backward "
+  const std::string diffusion =
+      air.choice("diffusion", "explicit", {"explicit", "implicit", "legendre"},
+                 {"", "Viscous term: explicit (time step limited to about h^2 / (6 nu)), implicit (backward "
                       "Euler, a multigrid solve per component; no viscous limit, for fine grids at low Reynolds "
-                      "numbers)."}) == "implicit";
+                      "numbers) or legendre (explicit in s stages, RKL1 super-time-stepping of Meyer, Balsara & "
+                      "Aslam 2012: no viscous limit, s grows as the square root of the step over the viscous "
+                      "limit; cheaper than implicit where that ratio is below ~100)."});
+  st.diffusion = diffusion == "implicit" ? Diffusion::Implicit
+                 : diffusion == "legendre" ? Diffusion::Legendre : Diffusion::Explicit;
 
   auto ts = air.section("time_step", "Time-step control of the air solver.");
   const std::string control =

@@ -134,14 +134,16 @@ struct FlowSolver::Impl {
   std::vector<double> p_open;
 
   std::unique_ptr<AdvectionScheme> advection;
-  std::unique_ptr<ImplicitDiffusion> implicit;  // when settings.implicit_diffusion
+  std::unique_ptr<ImplicitDiffusion> implicit;  // when settings.diffusion is Implicit
+  VelocityField stage_a, stage_b;               // Legendre diffusion: two earlier stages
   double cfl_target = 0.5;
   // Cache of the cells' part of max_rate() for the current velocities (the patches' part is cheap
   // and changes with every valve switch: it is added on each call).
   mutable bool rate_valid = false;
   mutable double rate_cache = 0.0, speed_cache = 0.0;
   double boundary_speed = 0.0;  // m/s, largest wall/inlet velocity of the domain faces
-  double diffusion_rate = 0.0;  // 1/s: explicit diffusion stability rate (0 if implicit)
+  double viscous_rate = 0.0;    // 1/s: Gershgorin bound of nu L (forward Euler stable for dt * it <= 1)
+  double diffusion_rate = 0.0;  // 1/s: the viscous rate where it limits the step (explicit diffusion), else 0
 
   double time = 0.0;
   long step_count = 0;
@@ -161,12 +163,15 @@ struct FlowSolver::Impl {
   void compute_shares();
   Vec3 face_position(int a, int i, int j, int k) const;
   // boundary.cpp
-  void fill_ghosts(VelocityField& v) const;
+  // Ghost layers 1..layers of every face (the diffusion stencil needs one, the TVD limiters G).
+  void fill_ghosts(VelocityField& v, int layers = detail::G) const;
   void fill_pressure_ghosts(std::vector<double>& q) const;
   void update_open_pressure();  // p_open from u (total-pressure open faces only)
   // momentum.cpp
   void add_diffusion_and_sources(double dt, VelocityField& out, bool explicit_diffusion) const;
   void apply_patch_sources(double dt, VelocityField& out) const;
+  // diffusion_legendre.cpp: v <- v diffused for dt in stages; returns the number of stages.
+  int diffuse_legendre(double dt, VelocityField& v);
   void update_patches();
   int add_patch(const InletPatchSpec& spec);
   // projection.cpp

@@ -20,7 +20,7 @@ struct CavityRun {
   double cfl = 0.0;            // 0: the scheme's default
   double steady_rate = 1e-5;   // stop when max |du| / dt below this (U / L^... in lid units)
   double t_max = 200.0;
-  bool implicit_diffusion = false;
+  Diffusion diffusion = Diffusion::Explicit;
   bool require_steady = true;  // the MacCormack limiter keeps a tiny limit cycle: time-limited instead
 };
 struct CavityOutcome {
@@ -46,6 +46,8 @@ std::vector<validation::Result> cavity_re400();
 std::vector<validation::Result> cavity_re1000();
 std::vector<validation::Result> poiseuille();
 std::vector<validation::Result> taylor_green();
+std::vector<validation::Result> taylor_green_legendre();
+std::vector<validation::Result> cavity_re100_legendre();
 std::vector<validation::Result> round_jet();
 std::vector<validation::Result> patch_switching();
 std::vector<validation::Result> divergence_free_projection();

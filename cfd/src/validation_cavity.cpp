@@ -57,7 +57,7 @@ CavityOutcome run_cavity(const CavityRun& run) {
   s.convection = run.scheme;
   s.time.cfl = run.cfl;
   s.time.max_dt = 1.0;
-  s.implicit_diffusion = run.implicit_diffusion;
+  s.diffusion = run.diffusion;
   FlowSolver air(s);
 
   CavityOutcome out;
@@ -151,9 +151,20 @@ std::vector<validation::Result> cavity_re100() {
   CavityRun run;
   run.re = 100;
   run.cells = 128;
-  run.implicit_diffusion = true;
+  run.diffusion = Diffusion::Implicit;
   run.cfl = 0.9;
   return cavity_results("cavity_re100_128", run, "128 x 128 uniform, implicit diffusion, Courant 0.9");
+}
+
+// The same with the viscous term in Legendre stages (about 7 forward-Euler limits per step, 3 stages).
+std::vector<validation::Result> cavity_re100_legendre() {
+  CavityRun run;
+  run.re = 100;
+  run.cells = 128;
+  run.diffusion = Diffusion::Legendre;
+  run.cfl = 0.9;
+  return cavity_results("cavity_re100_128_legendre", run,
+                        "128 x 128 uniform, diffusion in Legendre stages, Courant 0.9");
 }
 
 std::vector<validation::Result> cavity_re100_semi_lagrangian() {
@@ -162,7 +173,7 @@ std::vector<validation::Result> cavity_re100_semi_lagrangian() {
   run.cells = 128;
   run.scheme = "semi_lagrangian_maccormack";
   run.cfl = 2.0;  // beyond the explicit schemes' limit
-  run.implicit_diffusion = true;
+  run.diffusion = Diffusion::Implicit;
   run.require_steady = false;  // profiles taken at t = 40, long after the transient (~18)
   run.t_max = 40.0;
   return cavity_results("cavity_re100_128_semi_lagrangian", run,

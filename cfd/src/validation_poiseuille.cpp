@@ -15,9 +15,10 @@ struct PoiseuilleOutcome {
   double time = 0.0;
   long steps = 0;
   double divergence = 0.0;
+  double stages = 0.0;  // diffusion iterations or stages per step
 };
 
-PoiseuilleOutcome run_poiseuille(int ny, double tanh_strength, bool implicit_diffusion) {
+PoiseuilleOutcome run_poiseuille(int ny, double tanh_strength, Diffusion diffusion) {
   const double H = 0.01, mu = 1.81e-5, rho = 1.204;  // air in a 10 mm channel
   const double u_max = 0.5;                           // m/s: Re = rho u H / mu = 333, laminar
   const double G = 8.0 * mu * u_max / (H * H);       // N/m^3
@@ -36,8 +37,8 @@ PoiseuilleOutcome run_poiseuille(int ny, double tanh_strength, bool implicit_dif
   s.boundaries[4].type = s.boundaries[5].type = BoundaryType::Slip;
   s.density = rho;
   s.viscosity = mu;
-  s.time.max_dt = implicit_diffusion ? 0.05 : 1.0;
-  s.implicit_diffusion = implicit_diffusion;
+  s.time.max_dt = diffusion == Diffusion::Explicit ? 1.0 : 0.05;
+  s.diffusion = diffusion;
   FlowSolver air(s);
   for (auto& f : air.momentum_source()) f = Vec3(G, 0, 0);
   // The slowest mode decays as exp(-pi^2 nu t / H^2): 14 of those e-foldings leave 1e-6.
@@ -46,9 +47,11 @@ PoiseuilleOutcome run_poiseuille(int ny, double tanh_strength, bool implicit_dif
   while (air.time() < t_end) {
     air.step();
     o.divergence = std::max(o.divergence, air.last_step().divergence);
+    o.stages += air.last_step().diffusion_iterations;
   }
   o.time = air.time();
   o.steps = air.steps();
+  o.stages /= std::max(1L, o.steps);
   for (int j = 0; j < ny; ++j) {
     const double y = air.grid().centre(1, j);
     const double exact = G / (2.0 * mu) * y * (H - y);
@@ -62,18 +65,25 @@ PoiseuilleOutcome run_poiseuille(int ny, double tanh_strength, bool implicit_dif
 std::vector<validation::Result> poiseuille() {
   const std::string src = "exact solution u = G y (H - y) / (2 mu) (White, Viscous Fluid Flow, eq. 3-36)";
   std::vector<validation::Result> r;
-  // Explicit diffusion on the uniform grid; implicit on the stretched one, where the small wall cells
-  // would hold the explicit step at 1/10 of the uniform grid's.
-  for (const auto& [ny, beta, name] :
-       {std::tuple<int, double, const char*>{16, 0.0, "poiseuille_16_uniform"},
-        std::tuple<int, double, const char*>{24, 1.5, "poiseuille_24_tanh_stretched_implicit"}}) {
-    const auto o = run_poiseuille(ny, beta, beta > 0.0);
-    char note[256];
+  // Explicit diffusion on the uniform grid; implicit and in Legendre stages on the stretched one,
+  // where the small wall cells would hold the explicit step at 1/10 of the uniform grid's.
+  for (const auto& [ny, beta, diffusion, name] :
+       {std::tuple<int, double, Diffusion, const char*>{16, 0.0, Diffusion::Explicit, "poiseuille_16_uniform"},
+        std::tuple<int, double, Diffusion, const char*>{24, 1.5, Diffusion::Implicit,
+                                                        "poiseuille_24_tanh_stretched_implicit"},
+        std::tuple<int, double, Diffusion, const char*>{24, 1.5, Diffusion::Legendre,
+                                                        "poiseuille_24_tanh_stretched_legendre"}}) {
+    const auto o = run_poiseuille(ny, beta, diffusion);
+    const char* how = diffusion == Diffusion::Explicit ? "uniform, explicit diffusion"
+                      : diffusion == Diffusion::Implicit
+                          ? "tanh-clustered at the walls (beta 1.5), implicit diffusion"
+                          : "tanh-clustered at the walls (beta 1.5), diffusion in Legendre stages";
+    char note[320];
     std::snprintf(note, sizeof note,
-                  "max |u - u_exact| / u_max over all faces; %d cells across, %s; body force through the "
-                  "momentum-source field; t = %.3g s, %ld steps; max divergence %.1e",
-                  ny, beta > 0 ? "tanh-clustered at the walls (beta 1.5), implicit diffusion" : "uniform, explicit diffusion", o.time, o.steps,
-                  o.divergence);
+                  "max |u - u_exact| / u_max over all faces; %d cells across, %s (%.1f iterations or stages "
+                  "per step); body force through the momentum-source field; t = %.3g s, %ld steps; max "
+                  "divergence %.1e",
+                  ny, how, o.stages, o.time, o.steps, o.divergence);
     r.push_back(validation::compare(name, o.max_rel_error, 0.0, 0.01, src, "u_max", 1.0, note));
   }
   return r;

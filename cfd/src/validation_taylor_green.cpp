@@ -17,9 +17,12 @@ struct TgOutcome {
   double decay_rate = 0.0;    // of the velocity amplitude, from the kinetic energy
   double divergence = 0.0;
   long steps = 0;
+  double stages = 0.0;        // diffusion stages per step (Legendre)
 };
 
-TgOutcome run_tg(int n, double nu, double t_end, const std::string& scheme) {
+// dt: the step (0: 0.5 h^2); amplitude: of the vortex (the error is relative to it).
+TgOutcome run_tg(int n, double nu, double t_end, const std::string& scheme, double dt = 0.0,
+                 double amplitude = 1.0, Diffusion diffusion = Diffusion::Explicit) {
   const double L = 2.0 * M_PI, h = L / n;
   Settings s;
   s.domain_min = Vec3(0, 0, 0);
@@ -32,19 +35,22 @@ TgOutcome run_tg(int n, double nu, double t_end, const std::string& scheme) {
   s.viscosity = nu;
   s.convection = scheme;
   s.time.adaptive = false;
-  s.time.fixed_dt = 0.5 * h * h;
+  s.time.fixed_dt = dt > 0.0 ? dt : 0.5 * h * h;
+  s.diffusion = diffusion;
   FlowSolver air(s);
-  air.set_velocity([](const Vec3& x) {
-    return Vec3(std::sin(x.x()) * std::cos(x.y()), -std::cos(x.x()) * std::sin(x.y()), 0.0);
+  air.set_velocity([amplitude](const Vec3& x) -> Vec3 {
+    return amplitude * Vec3(std::sin(x.x()) * std::cos(x.y()), -std::cos(x.x()) * std::sin(x.y()), 0.0);
   });
   const double e0 = air.kinetic_energy();
   TgOutcome o;
   while (air.time() < t_end - 1e-12) {
     air.step(std::min(s.time.fixed_dt, t_end - air.time()));
     o.divergence = std::max(o.divergence, air.last_step().divergence);
+    o.stages += air.last_step().diffusion_iterations;
   }
   o.steps = air.steps();
-  const double F = std::exp(-2.0 * nu * air.time());
+  o.stages /= std::max(1L, o.steps);
+  const double F = amplitude * std::exp(-2.0 * nu * air.time());
   double sum = 0.0;
   long count = 0;
   for (int a = 0; a < 2; ++a)
@@ -95,6 +101,32 @@ std::vector<validation::Result> taylor_green() {
   r.push_back(order("taylor_green_order_48_96", p2,
                     "observed order of the rms velocity error between 48^2 and 96^2 (pass: >= 1.8)"));
   r.push_back(order("taylor_green_order_24_48", p1, "observed order between 24^2 and 48^2 (pass: >= 1.8)"));
+  return r;
+}
+
+// The same vortex with the viscous term in Legendre stages at 4.7x the forward-Euler limit
+// (h^2 / (4 nu) on the 96^2 grid; 0.8 of it taken: 3 stages), where forward Euler would amplify the
+// grid's highest mode by 8 per step. Small amplitude (Courant 0.008), so that the decay is the
+// diffusion scheme's alone. RKL1 is first order in time: for this mode (z = dt lambda = -0.01) its
+// amplification P_3(1 + z / 6) decays 0.26 % faster than exp(z) (computed from the polynomial), so
+// the decay rate is held to 0.5 % and the field to 1 % of the amplitude.
+std::vector<validation::Result> taylor_green_legendre() {
+  const double nu = 0.1, t_end = 2.0, dt = 0.05;
+  const int n = 96;
+  const TgOutcome o = run_tg(n, nu, t_end, "tvd_van_leer", dt, 0.01, Diffusion::Legendre);
+  const std::string src = "Taylor & Green, Proc. R. Soc. A 158 (1937) 499: exact decay F = exp(-2 nu t)";
+  char note[320];
+  const double h = 2.0 * M_PI / n;
+  std::snprintf(note, sizeof note,
+                "tvd_van_leer, diffusion in Legendre stages, 96^2, nu = 0.1, t = 2, dt = 0.05 (%.1fx the "
+                "forward-Euler limit), %.1f stages per step, %ld steps; rms error / amplitude %.2e (max %.2e); "
+                "max divergence %.1e",
+                dt / (h * h / (4.0 * nu)), o.stages, o.steps, o.rms_error, o.max_error, o.divergence);
+  std::vector<validation::Result> r;
+  r.push_back(validation::compare("taylor_green_legendre_decay_rate_96", o.decay_rate, 2.0 * nu, 0.005, src,
+                                  "1/s", 0.0, note));
+  r.push_back(validation::compare("taylor_green_legendre_rms_error_96", o.rms_error, 0.0, 0.01, src, "amplitude",
+                                  1.0, note));
   return r;
 }
 

@@ -63,6 +63,24 @@ TEST(CfdSettings, ReadsEveryKind) {
   EXPECT_EQ(st.time.fixed_dt_location.line, 7);
 }
 
+TEST(CfdSettings, ReadsTheDiffusionSchemes) {
+  for (const auto& [word, scheme] : {std::pair<const char*, Diffusion>{"explicit", Diffusion::Explicit},
+                                     {"implicit", Diffusion::Implicit},
+                                     {"legendre", Diffusion::Legendre}}) {
+    auto s = config::Scenario::from_string(std::string(kBox) + "  diffusion: " + word + "\n", "air.yaml");
+    EXPECT_EQ(read_settings(s.root()).diffusion, scheme) << word;
+  }
+  auto s = config::Scenario::from_string(std::string(kBox) + "  diffusion: rkl\n", "air.yaml");
+  try {
+    read_settings(s.root());
+    FAIL() << "diffusion: rkl was accepted";
+  } catch (const config::Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("air.diffusion"), std::string::npos) << m;
+    EXPECT_NE(m.find("legendre"), std::string::npos) << m;
+  }
+}
+
 TEST(CfdSettings, DocumentingModeDoesNotThrow) {
   config::Documenter d;
   EXPECT_NO_THROW(read_settings(d.root()));

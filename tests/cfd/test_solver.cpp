@@ -120,11 +120,59 @@ TEST(CfdSolver, ConvectionSubStepsFollowTheCourantNumber) {
   EXPECT_NE(snapshot(*plain), snapshot(*sub));
 }
 
+// air.diffusion: legendre. A step of 20 forward-Euler limits (0.8 of it taken) runs in the s stages
+// with s (s + 1) / 2 >= 25, i.e. 7; the high-viscosity field decays without the growth forward Euler
+// would give at that step (its highest mode amplified ~39 times per step), divergence-free; the
+// same settings give the same bits.
+TEST(CfdSolver, LegendreDiffusionStagesFollowTheViscousLimit) {
+  auto make = [](Diffusion d) {
+    Settings s;
+    s.domain_min = Vec3(0, 0, 0);
+    s.domain_max = Vec3(0.04, 0.04, 0.04);
+    s.axes[0].cells = s.axes[1].cells = s.axes[2].cells = 16;
+    for (auto& b : s.boundaries) b.type = BoundaryType::Wall;
+    s.viscosity = 1.0;  // nu = 0.83 m^2/s: the viscous limit far below the Courant one
+    s.diffusion = d;
+    s.time.adaptive = false;
+    return s;
+  };
+  // The explicit limit from the solver itself (adaptive, explicit diffusion, a field at rest).
+  Settings probe = make(Diffusion::Explicit);
+  probe.time.adaptive = true;
+  probe.time.viscous_number = 1.0;
+  const double dt_fe = FlowSolver(probe).stable_time_step();
+  ASSERT_GT(dt_fe, 0.0);
+  Settings s = make(Diffusion::Legendre);
+  s.time.fixed_dt = 20.0 * dt_fe;
+  auto field = [](const Vec3& x) -> Vec3 {
+    return Vec3(std::sin(78.5 * x.y()) * std::sin(78.5 * x.z()), 0.0, 0.0) * 0.01;
+  };
+  FlowSolver a(s), b(s);
+  a.set_velocity(field);
+  b.set_velocity(field);
+  double e = a.kinetic_energy();
+  ASSERT_GT(e, 0.0);
+  for (int k = 0; k < 5; ++k) {
+    a.step();
+    b.step();
+    EXPECT_EQ(a.last_step().diffusion_iterations, 7) << "step " << k;
+    EXPECT_LT(a.kinetic_energy(), e) << "step " << k;
+    EXPECT_LT(a.last_step().divergence, 10.0 * s.pressure.tolerance) << "step " << k;
+    e = a.kinetic_energy();
+  }
+  EXPECT_EQ(snapshot(a), snapshot(b));
+  // Explicit diffusion refuses the same step, with the limit.
+  Settings se = make(Diffusion::Explicit);
+  se.time.fixed_dt = s.time.fixed_dt;
+  FlowSolver d(se);
+  EXPECT_THROW(d.step(), std::exception);
+}
+
 // Also with total-pressure open faces, whose boundary pressure follows from the restored velocity.
 TEST(CfdSolver, ResumedRunEqualsUninterruptedRun) {
   for (const std::string variant : {"tvd_van_leer", "semi_lagrangian_maccormack", "total_pressure"}) {
     Settings s = box_settings(variant == "total_pressure" ? "semi_lagrangian_maccormack" : variant);
-    s.implicit_diffusion = variant == "tvd_van_leer";
+    s.diffusion = variant == "tvd_van_leer" ? Diffusion::Implicit : Diffusion::Explicit;
     s.outlet_total_pressure = variant == "total_pressure";
     FlowSolver straight(s, box_parts());
     run(straight, 8);

@@ -82,6 +82,8 @@ struct OutputSettings {
   int log_every_steps = 1;
 };
 
+enum class Diffusion { Explicit, Implicit, Legendre };
+
 struct Settings {
   Vec3 domain_min = Vec3::Zero();
   Vec3 domain_max = Vec3::Ones();
@@ -90,7 +92,10 @@ struct Settings {
   double density = 1.204;     // kg/m^3, air at 20 C
   double viscosity = 1.81e-5; // Pa s
   std::string convection = "tvd_van_leer";
-  bool implicit_diffusion = false;
+  // Viscous term: explicit (forward Euler; the step is held below the viscous limit), implicit
+  // (backward Euler, a multigrid solve per component), or legendre (explicit in s stages whose
+  // stability reaches s(s+1)/2 forward-Euler steps: RKL1, Meyer, Balsara & Aslam 2012).
+  Diffusion diffusion = Diffusion::Explicit;
   TimeControl time;
   PressureSettings pressure;
   OutputSettings output;
