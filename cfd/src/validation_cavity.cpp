@@ -145,25 +145,27 @@ std::vector<validation::Result> cavity_results(const std::string& name, const Ca
 }
 }  // namespace
 
-// Re 100 on a fine grid is held by the viscous limit (h^2 / (4 nu)): implicit diffusion lets the
-// Courant number (0.9) set the step. The steady state does not depend on the step.
-std::vector<validation::Result> cavity_re100() {
+namespace {
+CavityRun re100_128(Diffusion diffusion) {
   CavityRun run;
   run.re = 100;
   run.cells = 128;
-  run.diffusion = Diffusion::Implicit;
+  run.diffusion = diffusion;
   run.cfl = 0.9;
-  return cavity_results("cavity_re100_128", run, "128 x 128 uniform, implicit diffusion, Courant 0.9");
+  return run;
+}
+}  // namespace
+
+// Re 100 on a fine grid is held by the viscous limit (h^2 / (4 nu)): implicit diffusion lets the
+// Courant number (0.9) set the step. The steady state does not depend on the step.
+std::vector<validation::Result> cavity_re100() {
+  return cavity_results("cavity_re100_128", re100_128(Diffusion::Implicit),
+                        "128 x 128 uniform, implicit diffusion, Courant 0.9");
 }
 
 // The same with the viscous term in Legendre stages (about 7 forward-Euler limits per step, 3 stages).
 std::vector<validation::Result> cavity_re100_legendre() {
-  CavityRun run;
-  run.re = 100;
-  run.cells = 128;
-  run.diffusion = Diffusion::Legendre;
-  run.cfl = 0.9;
-  return cavity_results("cavity_re100_128_legendre", run,
+  return cavity_results("cavity_re100_128_legendre", re100_128(Diffusion::Legendre),
                         "128 x 128 uniform, diffusion in Legendre stages, Courant 0.9");
 }
 
