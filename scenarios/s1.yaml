@@ -73,6 +73,10 @@ air:                      # the air around the nozzle array and the flight to th
                           # sources in each: the jet keeps its core (half-velocity radius 2.5 mm on this
                           # grid, 3.0 mm on 2 mm cells, against 2.8 and 3.0 at one step of 4.5 and 3.5 mm
                           # at one step of 9), for about half the cost of three steps (docs/results.md)
+    local_substeps: true  # ... only where the air is fast (the jets' cores, the reach of a jet opening in the
+                          # step, 5 cells around them: a quarter of the faces on S1); elsewhere the
+                          # Courant number is below 3.5 over the whole step, which convects once
+                          # (docs/performance.md)
     max: 0.005            # s: only while the air is idle (coupling.idle_interval)
   pressure:
     tolerance: 3.0e-5     # largest |div u| h / U_ref after the projection: 4 mm/s of velocity error at

@@ -71,11 +71,28 @@ class SemiLagrangian final : public AdvectionScheme {
     correct<2>(s, dt, out);
   }
 
+  // Local sub-steps for the plain scheme (MacCormack's correction reads the whole predicted field).
+  bool has_local_substeps() const override { return !maccormack_; }
+  void advect_local(FlowSolver::Impl& s, double dt, double dt_outside, VelocityField& out) override {
+    if (maccormack_) return advect(s, dt, out);
+    backward<0>(s, dt, out, false, s.substep.cell.data(), dt_outside);
+    backward<1>(s, dt, out, false, s.substep.cell.data(), dt_outside);
+    backward<2>(s, dt, out, false, s.substep.cell.data(), dt_outside);
+  }
+  void advect_region(FlowSolver::Impl& s, double dt, VelocityField& out) override {
+    if (maccormack_) return advect(s, dt, out);
+    region<0>(s, dt, out);
+    region<1>(s, dt, out);
+    region<2>(s, dt, out);
+  }
+
  private:
   // out = u(x - dt u(x)); with corner_range (MacCormack only) the range of the eight interpolation
-  // corners goes to the scratch arrays for the limiter.
+  // corners goes to the scratch arrays for the limiter. With a region (padded cells, see
+  // SubstepRegion), faces outside it go back over dt_outside instead.
   template <int A>
-  static void backward(FlowSolver::Impl& s, double dt, VelocityField& out, bool corner_range) {
+  static void backward(FlowSolver::Impl& s, double dt, VelocityField& out, bool corner_range,
+                       const std::uint8_t* region = nullptr, double dt_outside = 0.0) {
     with_interpolation(s, A, [&](const auto& interp) {
       const auto& lay = s.lay;
       const FaceGeometry<A> face(s);
@@ -97,10 +114,31 @@ class SemiLagrangian final : public AdvectionScheme {
             }
             const int ijk[3] = {i, j, k};
             double x[3];
-            face.point(f, ijk, -dt, x);
+            const double h = region && !(region[f] | region[f - face.sa]) ? dt_outside : dt;
+            face.point(f, ijk, -h, x);
             o[f] = corner_range ? interp.trilinear(phi, x, lo + f, hi + f) : interp.trilinear(phi, x);
           }
         }
+    });
+  }
+
+  // out = u(x - dt u(x)) at the faces of the sub-step region only.
+  template <int A>
+  static void region(FlowSolver::Impl& s, double dt, VelocityField& out) {
+    with_interpolation(s, A, [&](const auto& interp) {
+      const FaceGeometry<A> face(s);
+      const double* phi = s.u[A].data();
+      double* o = out[A].data();
+      const auto& list = s.substep.faces[A];
+      const long m = static_cast<long>(list.size());
+#pragma omp parallel for schedule(static) if (s.parallel)
+      for (long q = 0; q < m; ++q) {
+        const detail::RegionFace& rf = list[q];
+        const int ijk[3] = {rf.i, rf.j, rf.k};
+        double x[3];
+        face.point(rf.f, ijk, -dt, x);
+        o[rf.f] = interp.trilinear(phi, x);
+      }
     });
   }
 

@@ -206,6 +206,7 @@ void FlowSolver::Impl::do_step(double dt) {
   const auto t_momentum = std::chrono::steady_clock::now();
   const int substeps = advection_substeps(dt);
   stats.advection_substeps = substeps;
+  stats.substep_region = 0.0;
   if (substeps == 1) {
     advection->advect(*this, dt, ustar);
     add_diffusion_and_sources(dt, ustar, settings.diffusion == Diffusion::Explicit);
@@ -214,13 +215,34 @@ void FlowSolver::Impl::do_step(double dt) {
     // sources of the step then act on the field the step started from.
     u_start = u;
     const double h = dt / substeps;
-    for (int k = 0; k < substeps; ++k) {
-      advection->advect(*this, h, ustar);
-      apply_patch_sources(h, ustar);
-      if (k + 1 < substeps) {
-        std::swap(u, ustar);
-        fill_ghosts(u);
+    const bool local = settings.time.local_substeps && advection->has_local_substeps();
+    stats.substep_region = local ? mark_substep_region(dt) : 1.0;
+    if (!local) {
+      for (int k = 0; k < substeps; ++k) {
+        advection->advect(*this, h, ustar);
+        apply_patch_sources(h, ustar);
+        if (k + 1 < substeps) {
+          std::swap(u, ustar);
+          fill_ghosts(u);
+        }
       }
+    } else {
+      // The first sub-step convects the region over h and the rest over the whole step; the others
+      // convect the region alone, in place: their values go into u beside the rest's.
+      advection->advect_local(*this, h, dt, ustar);
+      apply_patch_sources(h, ustar);
+      std::swap(u, ustar);
+      for (int k = 1; k < substeps; ++k) {
+        fill_ghosts(u);
+        advection->advect_region(*this, h, ustar);
+        for (int a = 0; a < 3; ++a) {
+          double* to = u[a].data();
+          const double* from = ustar[a].data();
+          for (const auto& rf : substep.faces[a]) to[rf.f] = from[rf.f];
+        }
+        apply_patch_sources(h, u);
+      }
+      std::swap(u, ustar);
     }
     std::swap(u, u_start);
     add_diffusion_and_sources(dt, ustar, settings.diffusion == Diffusion::Explicit);

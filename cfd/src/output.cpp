@@ -56,10 +56,10 @@ void FlowSolver::Impl::after_step_output() {
   const int every = std::max(1, settings.output.log_every_steps);
   if (log.open() && step_count % every == 0) {
     char line[256];
-    std::snprintf(line, sizeof line, "%ld,%.9g,%.6g,%.4g,%.6g,%d,%.3g,%.3g,%.4g,%d,%.4g,%.4g", stats.step,
+    std::snprintf(line, sizeof line, "%ld,%.9g,%.6g,%.4g,%.6g,%d,%.3g,%.3g,%.4g,%d,%.4g,%.4g,%.4g", stats.step,
                   stats.time, stats.dt, stats.cfl, stats.max_velocity, stats.pressure_iterations,
                   stats.pressure_residual, stats.divergence, stats.wall_seconds, stats.advection_substeps,
-                  stats.seconds_momentum, stats.seconds_pressure);
+                  stats.seconds_momentum, stats.seconds_pressure, stats.substep_region);
     log.line(line);
   }
   const double interval = settings.output.interval;
@@ -82,7 +82,7 @@ void FlowSolver::set_output_folder(const std::string& folder) {
   s.log = io::LineLog(folder + "/air_log.csv", resume);
   if (!resume)
     s.log.line("step,time_s,dt_s,cfl,max_velocity_m_s,pressure_iterations,pressure_residual,divergence,wall_s,"
-               "advection_substeps,momentum_s,pressure_s");
+               "advection_substeps,momentum_s,pressure_s,substep_region");
   if (!resume && s.settings.output.interval > 0.0) {
     s.next_output_time = s.time;
     char name[64];

@@ -134,6 +134,13 @@ Settings read_settings(config::Section root) {
            "resolution in time of the sub-step (semi-Lagrangian convection loses a jet's core when a step "
            "carries it past its own source).",
        Range::non_negative()});
+  st.time.local_substeps = ts.get(
+      "local_substeps", false,
+      {"", "Convection sub-steps only where they matter: cells whose Courant number over the step exceeds "
+           "advection_cfl, the reach of the blowing inlet patches in the step, and ceil(advection_cfl) + 1 "
+           "cells around them; the rest of the domain convects once over the whole step (its Courant "
+           "number is below advection_cfl there). The plain semi_lagrangian scheme only; false: "
+           "sub-steps everywhere."});
   if (!air.documenting() && AdvectionRegistry::contains(st.convection)) {
     const auto scheme = AdvectionRegistry::create(st.convection);
     ts.check(st.time.cfl <= scheme->cfl_limit(), "cfl",

@@ -39,6 +39,16 @@ class AdvectionScheme {
   // out[a][f] = u[a] advected over dt at every kActive face f, out[a][f] = u[a][f] at the other faces
   // of the interior range (ghosts of `out` are not set). The ghosts of s.u are filled on entry.
   virtual void advect(FlowSolver::Impl& s, double dt, VelocityField& out) = 0;
+  // Local sub-steps (air.time_step.local_substeps) need both of these; a scheme without them
+  // convects everywhere in every sub-step. advect_local: as advect(), over dt at the faces of
+  // s.substep (the region) and over dt_outside at the others. advect_region: out[a][f] at the
+  // region's faces only, nothing else written.
+  virtual bool has_local_substeps() const { return false; }
+  virtual void advect_local(FlowSolver::Impl& s, double dt, double dt_outside, VelocityField& out) {
+    (void)dt_outside;
+    advect(s, dt, out);
+  }
+  virtual void advect_region(FlowSolver::Impl& s, double dt, VelocityField& out) { advect(s, dt, out); }
 };
 struct AdvectionSchemes {
   static constexpr const char* kind = "convection scheme";
@@ -55,6 +65,20 @@ struct PatchData {
   std::vector<double> boundary_value;                // velocity per unit patch speed on each
   std::vector<PatchFaceWeight> face_weights;         // Volume patches
   std::vector<PatchCellWeight> cell_weights;
+};
+
+// Where a step convects in sub-steps when they are local (substep_region.cpp): cells whose Courant
+// number over the step exceeds air.time_step.advection_cfl, the reach of the blowing inlet patches
+// in the step, and a margin around both. A face belongs to it when a cell beside it does.
+struct RegionFace {
+  long f;
+  int i, j, k;
+};
+struct SubstepRegion {
+  std::vector<std::uint8_t> cell;               // padded cells: 1 inside
+  std::array<std::vector<RegionFace>, 3> faces;  // kActive faces inside, per component
+  std::vector<std::uint8_t> hot, scratch;       // interior cells, dense: before and during the dilation
+  bool in(int a, long f, long stride) const { return (cell[f] | cell[f - stride]) != 0; }
 };
 }  // namespace detail
 
@@ -92,6 +116,7 @@ struct FlowSolver::Impl {
   // Staggered fields (padded layout) and scratch of the same shape.
   VelocityField u, ustar, scratch_lo, scratch_hi;
   VelocityField u_start;  // the field at the start of a step convected in sub-steps
+  detail::SubstepRegion substep;  // where sub-steps are taken, when they are local
   std::vector<double> p;
   // The pressure of the step before and that step's length: the solve starts from the linear
   // extrapolation p^n + (dt / dt_prev) (p^n - p^{n-1}). dt_prev = 0: no history (first step, or
@@ -194,6 +219,8 @@ struct FlowSolver::Impl {
   double stable_dt() const;
   double next_dt() const;
   int advection_substeps(double dt) const;
+  // substep_region.cpp: builds `substep` for a step of dt; returns its share of the active faces.
+  double mark_substep_region(double dt);
   void do_step(double dt);
   // output.cpp
   void write_vtk(const std::string& path) const;

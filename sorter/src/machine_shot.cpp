@@ -49,7 +49,7 @@ struct Rig {
     return dem::read_settings(dem_scenario.root());
   }
 
-  Rig(double cell, double courant, double advection_cfl, double density)
+  Rig(double cell, double courant, double advection_cfl, bool local_substeps, double density)
       : machine(read_machine(scenario.root())),
         world(dem_settings(density), machine.parts(), machine.domain(), std::nullopt, 11) {
     auto nozzle_section = scenario.root().section("sorter", "").section("nozzle_array", "");
@@ -70,6 +70,7 @@ struct Rig {
     as.pressure.tolerance = 1e-6;
     if (courant > 0.0) as.time.cfl = courant;
     as.time.advection_cfl = advection_cfl;
+    as.time.local_substeps = local_substeps;
     air = std::make_unique<cfd::FlowSolver>(as, machine.parts());
     first = centre - 4;
     for (int i = first; i <= centre + 4; ++i) {
@@ -96,7 +97,7 @@ Flight fly(const Shot& shot) {
   const bool fire = shot.fire;
   const int shape_k = shot.shape_k;
   const Eigen::Quaterniond& q = shot.q;
-  Rig rig(cell, courant, shot.advection_cfl, shot.density);
+  Rig rig(cell, courant, shot.advection_cfl, shot.local_substeps, shot.density);
   const Machine& machine = rig.machine;
   dem::World& world = rig.world;
   const int centre = rig.centre, first = rig.first;
@@ -174,8 +175,8 @@ Flight fly(const Shot& shot) {
   return out;
 }
 
-JetProfile jet_profile(double cell, double courant, double advection_cfl) {
-  Rig rig(cell, courant, advection_cfl, 1900.0);
+JetProfile jet_profile(double cell, double courant, double advection_cfl, bool local_substeps) {
+  Rig rig(cell, courant, advection_cfl, local_substeps, 1900.0);
   rig.start();
   const Machine& m = rig.machine;
   const auto& n = m.nozzles()[rig.centre];

@@ -24,6 +24,8 @@ inline constexpr double kProbeX = 0.09;
 // (air.time_step.advection_cfl).
 inline constexpr double kScenarioCourant = 10.5;
 inline constexpr double kScenarioAdvectionCourant = 3.5;
+// ... taken only where the air is fast (air.time_step.local_substeps).
+inline constexpr bool kScenarioLocalSubsteps = true;
 
 std::string num(double x);  // "%.4g"
 
@@ -57,6 +59,7 @@ struct Shot {
   double timing_error = 0.0;
   double courant = 0.0;
   double advection_cfl = 0.0;  // air.time_step.advection_cfl (0: no convection sub-steps)
+  bool local_substeps = false; // air.time_step.local_substeps
   bool single_nozzle = false;
   double density = 1900.0;
 };
@@ -79,6 +82,7 @@ struct JetProfile {
   double diameter = 0.0;  // m, the effective (momentum-equivalent) jet's exit diameter
   std::vector<double> offset, speed;
 };
-JetProfile jet_profile(double cell, double courant = 0.0, double advection_cfl = 0.0);
+JetProfile jet_profile(double cell, double courant = 0.0, double advection_cfl = 0.0,
+                       bool local_substeps = false);
 
 }  // namespace sortsim::sorter::shot

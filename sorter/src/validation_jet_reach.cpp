@@ -43,9 +43,10 @@ constexpr double kReferenceCourant = 2.0;  // the 2 mm grid's, in one step (no c
 // How a grid is stepped: the scenarios' steps, or the reference's.
 struct Steps {
   double courant, advection_cfl;
+  bool local_substeps;
 };
-constexpr Steps kScenarioSteps{kScenarioCourant, kScenarioAdvectionCourant};
-constexpr Steps kReferenceSteps{kReferenceCourant, 0.0};
+constexpr Steps kScenarioSteps{kScenarioCourant, kScenarioAdvectionCourant, kScenarioLocalSubsteps};
+constexpr Steps kReferenceSteps{kReferenceCourant, 0.0, false};
 
 bool carried(double d, double cell, Steps steps, double offset) {
   Shot s;
@@ -56,6 +57,7 @@ bool carried(double d, double cell, Steps steps, double offset) {
   s.density = kSandLimeDensity;
   s.courant = steps.courant;
   s.advection_cfl = steps.advection_cfl;
+  s.local_substeps = steps.local_substeps;
   return fly(s).hopper == Machine::reject_hopper;
 }
 
@@ -127,7 +129,7 @@ std::vector<validation::Result> jet_reach() {
             num(kReferenceCourant) + " in one step; " + fine.trace.substr(1) + "); nozzle pitch 5 mm"));
   }
   for (const double cell : {0.004, 0.002}) {
-    const JetProfile p = jet_profile(cell, kScenarioCourant, kScenarioAdvectionCourant);
+    const JetProfile p = jet_profile(cell, kScenarioCourant, kScenarioAdvectionCourant, kScenarioLocalSubsteps);
     double on_axis = 0.0;
     const double r_half = half_velocity_radius(p, on_axis);
     const double S = 0.094, s0 = 4.0 * p.diameter;

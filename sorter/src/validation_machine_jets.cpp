@@ -129,12 +129,14 @@ std::vector<validation::Result> time_step_check() {
   s.d = d;
   s.courant = kScenarioCourant;
   s.advection_cfl = kScenarioAdvectionCourant;
+  s.local_substeps = kScenarioLocalSubsteps;
   const Flight f = fly(s);
   const double lift = f.z_at_probe - none.z_at_probe;
   out.push_back(validation::compare(
       "machine_jet_lift_scenario_steps_vs_default", lift, lift_reference, 0.3,
       "the same shot with the air and the jets stepped as in the scenarios: Courant " + num(kScenarioCourant) +
-          " in convection sub-steps of " + num(kScenarioAdvectionCourant) + " (the default steps: air 0.5, jets 2)",
+          " in convection sub-steps of " + num(kScenarioAdvectionCourant) +
+          (kScenarioLocalSubsteps ? " where the air is fast" : "") + " (the default steps: air 0.5, jets 2)",
       "m", 0.0,
       "rise over the unblown flight at x = " + num(kProbeX * 1e3) + " mm: scenario steps " + num(lift * 1e3) +
           " mm, default steps " + num(lift_reference * 1e3) + " mm; " + describe(f, d)));

@@ -81,6 +81,23 @@ TEST(CfdSettings, ReadsTheDiffusionSchemes) {
   }
 }
 
+TEST(CfdSettings, ReadsLocalSubSteps) {
+  auto s = config::Scenario::from_string(
+      std::string(kBox) + "  time_step: {advection_cfl: 3.5, local_substeps: true}\n", "air.yaml");
+  EXPECT_TRUE(read_settings(s.root()).time.local_substeps);
+  EXPECT_FALSE(read_settings(config::Scenario::from_string(kBox, "air.yaml").root()).time.local_substeps);
+  auto b = config::Scenario::from_string(std::string(kBox) + "  time_step: {local_substeps: sometimes}\n",
+                                         "air.yaml");
+  try {
+    read_settings(b.root());
+    FAIL() << "local_substeps: sometimes was accepted";
+  } catch (const config::Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("air.time_step.local_substeps"), std::string::npos) << m;
+    EXPECT_NE(m.find("air.yaml"), std::string::npos) << m;
+  }
+}
+
 TEST(CfdSettings, DocumentingModeDoesNotThrow) {
   config::Documenter d;
   EXPECT_NO_THROW(read_settings(d.root()));

@@ -7,7 +7,9 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <array>
+#include <cstdio>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -118,6 +120,60 @@ TEST(CfdSolver, ConvectionSubStepsFollowTheCourantNumber) {
   }
   EXPECT_EQ(snapshot(*plain), snapshot(*loose));
   EXPECT_NE(snapshot(*plain), snapshot(*sub));
+}
+
+// air.time_step.local_substeps: the sub-steps only in the region around fast air. Where the region
+// covers the whole box (a coarse box: the jet's reach in a step and the margin of
+// ceil(advection_cfl) + 1 cells span it) the local steps give the bits of sub-steps everywhere.
+// On a finer box the region is part of it, and the field stays close to that of sub-steps
+// everywhere: outside the region the air is slow, one step there is as good as three.
+TEST(CfdSolver, LocalConvectionSubStepsKeepTheFieldOfSubStepsEverywhere) {
+  auto stepped = [](bool local, int cells_x, double* region, double* divergence) {
+    Settings s = box_settings("semi_lagrangian", cells_x > 20);
+    if (cells_x <= 20) {
+      s.axes[0].cells = cells_x;
+      s.axes[1].cells = 6;
+      s.axes[2].cells = 8;
+    }
+    s.time.cfl = 6.0;
+    s.time.advection_cfl = 3.0;
+    s.time.local_substeps = local;
+    auto air = std::make_unique<FlowSolver>(s, box_parts());
+    *region = 0.0;
+    *divergence = 0.0;
+    for (int k = 0; k < 8; ++k) {
+      air->set_patch_velocity(0, k < 6 ? 40.0 : 0.0);
+      air->step();
+      if (k < 6) EXPECT_GE(air->last_step().advection_substeps, 2) << "step " << k;
+      *region = std::max(*region, air->last_step().substep_region);
+      *divergence = std::max(*divergence, air->last_step().divergence);
+    }
+    return air;
+  };
+  double region = 0.0, div = 0.0;
+  {
+    const auto everywhere = stepped(false, 8, &region, &div);
+    EXPECT_EQ(region, 1.0);
+    const auto local = stepped(true, 8, &region, &div);
+    EXPECT_EQ(region, 1.0);
+    EXPECT_EQ(snapshot(*everywhere), snapshot(*local));
+  }
+  double region_fine = 0.0, div_fine = 0.0;
+  const auto everywhere = stepped(false, 25, &region, &div);
+  const auto local = stepped(true, 25, &region_fine, &div_fine);
+  EXPECT_LT(region_fine, 0.9);
+  EXPECT_GT(region_fine, 0.05);
+  EXPECT_LT(div_fine, 10.0 * Settings{}.pressure.tolerance);
+  const auto a = snapshot(*everywhere), b = snapshot(*local);
+  double diff = 0.0, peak = 0.0;
+  for (std::size_t q = 0; q < a.size(); q += 4)
+    for (int d = 0; d < 3; ++d) {
+      diff = std::max(diff, std::fabs(a[q + d] - b[q + d]));
+      peak = std::max(peak, std::fabs(a[q + d]));
+    }
+  std::printf("local sub-steps: region %.3f of the faces, largest cell velocity difference %.3g of %.3g m/s\n",
+              region_fine, diff, peak);
+  EXPECT_LT(diff, 0.05 * peak);
 }
 
 // air.diffusion: legendre. A step of 20 forward-Euler limits (0.8 of it taken) runs in the s stages

@@ -42,6 +42,7 @@ struct StepStats {
   double max_velocity = 0.0;       // m/s, largest face velocity magnitude
   int pressure_iterations = 0;
   int advection_substeps = 1;      // convection sub-steps (air.time_step.advection_cfl)
+  double substep_region = 1.0;     // share of the active faces that took them (local_substeps)
   int diffusion_iterations = 0;    // implicit diffusion: solver iterations, all components
   double pressure_initial_residual = 0.0;  // relative divergence of u* before the solve
   double pressure_residual = 0.0;  // relative divergence the solver reached

@@ -64,6 +64,8 @@ struct TimeControl {
   // ceil(cfl / advection_cfl) sub-steps, the inlet patches' sources in each; diffusion and the
   // pressure projection once per step.
   double advection_cfl = 0.0;
+  // Sub-steps only where the air is fast (and around it); the rest convects once per step.
+  bool local_substeps = false;
   // Where fixed_dt came from, for the refusal message.
   config::Location fixed_dt_location;
   std::string fixed_dt_key = "air.time_step.fixed";
