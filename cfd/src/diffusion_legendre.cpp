@@ -10,6 +10,7 @@
 // stages grows with the square root of dt over the viscous limit, against one multigrid solve per
 // component for backward Euler. Like backward Euler it is first order in time and acts on the
 // convected field (operator splitting), so a steady state is the same.
+#include "diffusion_stencil.hpp"
 #include "solver_impl.hpp"
 
 #include <cmath>
@@ -20,14 +21,14 @@ namespace sortsim::cfd {
 namespace {
 // One stage on a row of faces: o = mu y1 + nu y2 + c lap(y1) at active faces; held faces keep y1.
 void stage_row(const double* __restrict y1, const double* __restrict y2, double* __restrict o,
-               const std::uint8_t* __restrict st, const double* __restrict cpx, const double* __restrict cmx,
-               double cpy, double cmy, double cpz, double cmz, long s0, long s1, long s2, int nx, double mu,
-               double nu, double c) {
-  for (int i = 0; i < nx; ++i) {
-    const double y = y1[i];
-    const double lap = cpx[i] * (y1[i + s0] - y) + cmx[i] * (y1[i - s0] - y) + cpy * (y1[i + s1] - y) +
-                       cmy * (y1[i - s1] - y) + cpz * (y1[i + s2] - y) + cmz * (y1[i - s2] - y);
-    o[i] = (st[i] & 1u) ? mu * y + nu * y2[i] + c * lap : y;
+               const std::uint8_t* __restrict st, const detail::DiffusionRow& r, double mu, double nu, double c) {
+  const double* __restrict cpx = r.cpx;
+  const double* __restrict cmx = r.cmx;
+  const double cpy = r.cpy, cmy = r.cmy, cpz = r.cpz, cmz = r.cmz;
+  const long s0 = r.s0, s1 = r.s1, s2 = r.s2;
+  for (int i = 0; i < r.nx; ++i) {
+    const double lap = detail::laplacian(y1, i, cpx, cmx, cpy, cmy, cpz, cmz, s0, s1, s2);
+    o[i] = (st[i] & 1u) ? mu * y1[i] + nu * y2[i] + c * lap : y1[i];
   }
 }
 }  // namespace
@@ -56,21 +57,11 @@ int FlowSolver::Impl::diffuse_legendre(double dt, VelocityField& v) {
       const double* yb = (*y2)[a].data();
       double* o = (*out)[a].data();
       const std::uint8_t* st = state[a].data();
-      const long s0 = lay.s[0], s1 = lay.s[1], s2 = lay.s[2];
-      const double *cpx = diff_plus[a][0].data() + detail::G, *cmx = diff_minus[a][0].data() + detail::G;
-      const double *cpy = diff_plus[a][1].data() + detail::G, *cmy = diff_minus[a][1].data() + detail::G;
-      const double *cpz = diff_plus[a][2].data() + detail::G, *cmz = diff_minus[a][2].data() + detail::G;
-      const int nx = lay.faces(a, 0), ny = lay.faces(a, 1), nz = lay.faces(a, 2);
-#pragma omp parallel for collapse(2) schedule(static) if (parallel)
-      for (int k = 0; k < nz; ++k)
-        for (int jj = 0; jj < ny; ++jj) {
-          const long base = lay.idx(0, jj, k);
-          stage_row(ya + base, yb + base, o + base, st + base, cpx, cmx, cpy[jj], cmy[jj], cpz[k], cmz[k], s0,
-                    s1, s2, nx, mu, nuj, c);
-        }
+      detail::for_each_diffusion_row(*this, a, [&](long base, const detail::DiffusionRow& r) {
+        stage_row(ya + base, yb + base, o + base, st + base, r, mu, nuj, c);
+      });
       // Wall links replace the plain neighbour term, as in the explicit stencil (serial, fixed order).
-      for (const auto& l : links[a])
-        o[l.face] += c * (l.coef_wall * (l.u_wall - ya[l.face]) - l.coef_plain * (ya[l.neighbour] - ya[l.face]));
+      for (const auto& l : links[a]) o[l.face] += c * detail::wall_link_term(l, ya);
     }
     // Y_{j-1} becomes Y_{j-2} and Y_j becomes Y_{j-1}; the buffer of Y_{j-2} (after the first
     // stage: the third buffer) takes the next stage.

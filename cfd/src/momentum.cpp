@@ -1,4 +1,5 @@
 // Explicit diffusion, the particles' momentum source and the inlet patches in the momentum equation.
+#include "diffusion_stencil.hpp"
 #include "solver_impl.hpp"
 
 #include <algorithm>
@@ -18,14 +19,13 @@ static_assert(kActive == 1 && (kFixed & 1) == 0 && (kOpen & 1) == 0, "the diffus
 // One row of faces: out += dnu lap u. Without a branch it vectorises: held and open faces add 0 (the
 // mask is the low bit of the face state; their neighbours are the padded fields' finite values).
 void diffusion_row(const double* __restrict u, double* __restrict o, const std::uint8_t* __restrict st,
-                   const double* __restrict cpx, const double* __restrict cmx, double cpy, double cmy,
-                   double cpz, double cmz, long s0, long s1, long s2, int nx, double dnu) {
-  for (int i = 0; i < nx; ++i) {
-    const double c = u[i];
-    const double lap = cpx[i] * (u[i + s0] - c) + cmx[i] * (u[i - s0] - c) + cpy * (u[i + s1] - c) +
-                       cmy * (u[i - s1] - c) + cpz * (u[i + s2] - c) + cmz * (u[i - s2] - c);
-    o[i] += dnu * lap * static_cast<double>(st[i] & 1u);
-  }
+                   const detail::DiffusionRow& r, double dnu) {
+  const double* __restrict cpx = r.cpx;
+  const double* __restrict cmx = r.cmx;
+  const double cpy = r.cpy, cmy = r.cmy, cpz = r.cpz, cmz = r.cmz;
+  const long s0 = r.s0, s1 = r.s1, s2 = r.s2;
+  for (int i = 0; i < r.nx; ++i)
+    o[i] += dnu * detail::laplacian(u, i, cpx, cmx, cpy, cmy, cpz, cmz, s0, s1, s2) * static_cast<double>(st[i] & 1u);
 }
 }  // namespace
 
@@ -44,22 +44,13 @@ void FlowSolver::Impl::add_diffusion_and_sources(double dt, VelocityField& out, 
     const double* ua = u[a].data();
     double* o = out[a].data();
     const std::uint8_t* st = state[a].data();
-    const long s0 = lay.s[0], s1 = lay.s[1], s2 = lay.s[2];
-    const double *cpx = diff_plus[a][0].data() + G, *cmx = diff_minus[a][0].data() + G;
-    const double *cpy = diff_plus[a][1].data() + G, *cmy = diff_minus[a][1].data() + G;
-    const double *cpz = diff_plus[a][2].data() + G, *cmz = diff_minus[a][2].data() + G;
     const int nx = lay.faces(a, 0), ny = lay.faces(a, 1), nz = lay.faces(a, 2);
     if (dnu > 0.0) {
-#pragma omp parallel for collapse(2) schedule(static) if (parallel)
-      for (int k = 0; k < nz; ++k)
-        for (int j = 0; j < ny; ++j) {
-          const long base = lay.idx(0, j, k);
-          diffusion_row(ua + base, o + base, st + base, cpx, cmx, cpy[j], cmy[j], cpz[k], cmz[k], s0, s1, s2,
-                        nx, dnu);
-        }
+      detail::for_each_diffusion_row(*this, a, [&](long base, const detail::DiffusionRow& r) {
+        diffusion_row(ua + base, o + base, st + base, r, dnu);
+      });
       // Wall links: few, and a face may have several, so they run serially in a fixed order.
-      for (const auto& l : links[a])
-        o[l.face] += dnu * (l.coef_wall * (l.u_wall - ua[l.face]) - l.coef_plain * (ua[l.neighbour] - ua[l.face]));
+      for (const auto& l : links[a]) o[l.face] += dnu * detail::wall_link_term(l, ua);
     }
     if (!any_source) continue;
     // Momentum source: each cell's force S V goes to its faces along a by the shares (all of it to

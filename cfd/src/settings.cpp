@@ -139,8 +139,8 @@ Settings read_settings(config::Section root) {
       {"", "Convection sub-steps only where they matter: cells whose Courant number over the step exceeds "
            "advection_cfl, the reach of the blowing inlet patches in the step, and ceil(advection_cfl) + 1 "
            "cells around them; the rest of the domain convects once over the whole step (its Courant "
-           "number is below advection_cfl there). The plain semi_lagrangian scheme only; false: "
-           "sub-steps everywhere."});
+           "number is below advection_cfl there). The plain semi_lagrangian scheme only (the others "
+           "sub-step everywhere); not on a domain with a periodic axis. false: sub-steps everywhere."});
   if (!air.documenting() && AdvectionRegistry::contains(st.convection)) {
     const auto scheme = AdvectionRegistry::create(st.convection);
     ts.check(st.time.cfl <= scheme->cfl_limit(), "cfl",
@@ -201,6 +201,9 @@ Settings read_settings(config::Section root) {
     if (lo && st.axes[d].cells > 1)
       bs.check(st.axes[d].cells % 2 == 0, kFaceNames[2 * d], "an even number of cells along a periodic axis",
                std::to_string(st.axes[d].cells) + " cells");
+    if (lo && st.time.local_substeps)
+      ts.check(false, "local_substeps", "false on a domain with a periodic axis (the sub-step region does not wrap "
+               "across one)", std::string("true with ") + "xyz"[d] + " periodic");
   }
 
   st.initial_velocity =

@@ -78,7 +78,7 @@ struct SubstepRegion {
   std::vector<std::uint8_t> cell;               // padded cells: 1 inside
   std::array<std::vector<RegionFace>, 3> faces;  // kActive faces inside, per component
   std::vector<std::uint8_t> hot, scratch;       // interior cells, dense: before and during the dilation
-  bool in(int a, long f, long stride) const { return (cell[f] | cell[f - stride]) != 0; }
+  bool in(long f, long stride) const { return (cell[f] | cell[f - stride]) != 0; }
 };
 }  // namespace detail
 

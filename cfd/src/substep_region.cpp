@@ -123,7 +123,7 @@ double FlowSolver::Impl::mark_substep_region(double dt) {
           const long f = base + i;
           if (st[f] != detail::kActive) continue;
           ++total;
-          if (R.in(a, f, sa)) list.push_back({f, i, j, k});
+          if (R.in(f, sa)) list.push_back({f, i, j, k});
         }
       }
     in += static_cast<long>(list.size());

@@ -95,6 +95,15 @@ TEST(CfdSettings, ReadsLocalSubSteps) {
     const std::string m = e.what();
     EXPECT_NE(m.find("air.time_step.local_substeps"), std::string::npos) << m;
     EXPECT_NE(m.find("air.yaml"), std::string::npos) << m;
+  }  auto periodic = config::Scenario::from_string(
+      std::string(kBox) + "  time_step: {local_substeps: true}\n"
+                          "  boundaries: {y_min: {type: periodic}, y_max: {type: periodic}}\n", "air.yaml");
+  try {
+    read_settings(periodic.root());
+    FAIL() << "local_substeps with a periodic axis was accepted";
+  } catch (const config::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("air.time_step.local_substeps"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("y periodic"), std::string::npos) << e.what();
   }
 }
 
