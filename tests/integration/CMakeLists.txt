@@ -31,3 +31,8 @@ set_tests_properties(integration_validation_doc_current PROPERTIES LABELS "integ
 # The parts stay a layering (CONTRIBUTING.md): no include runs back up.
 add_test(NAME integration_layering COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layering.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties(integration_layering PROPERTIES LABELS "integration;fast")
+
+# scripts/compare-fates.sh (two runs' sorting, paired by the particle) on hand-made runs.
+add_test(NAME integration_compare_fates_script
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_fates.sh ${CMAKE_SOURCE_DIR}/scripts/compare-fates.sh)
+set_tests_properties(integration_compare_fates_script PROPERTIES LABELS "integration;fast")
