@@ -119,23 +119,33 @@ TEST_F(IntegrationEndToEnd, SortsAndAKilledRunResumesExactly) {
     EXPECT_NEAR(max_ms, as["frame_ms_max"].get<double>(), 1e-3);
   }
   // The air's log: steps of coupling.idle_interval (5 ms) before the first particle reaches the air,
-  // and jet steps convected in sub-steps (air.time_step.advection_cfl).
+  // and jet steps convected in sub-steps (air.time_step.advection_cfl), only in part of the box
+  // (air.time_step.local_substeps: the share of the faces that took them, in (0, 1)).
   {
     std::ifstream in(full_ / "air/air_log.csv");
     std::string line;
     std::getline(in, line);
-    ASSERT_NE(line.find(",advection_substeps,momentum_s,pressure_s"), std::string::npos) << line;
-    int idle = 0, substepped = 0;
+    ASSERT_NE(line.find(",advection_substeps,momentum_s,pressure_s,substep_region"), std::string::npos) << line;
+    int idle = 0, substepped = 0, local = 0;
     while (std::getline(in, line)) {
       std::vector<std::string> field;
       std::stringstream row(line);
       for (std::string f; std::getline(row, f, ',');) field.push_back(f);
-      ASSERT_EQ(field.size(), 12u) << line;
+      ASSERT_EQ(field.size(), 13u) << line;
       if (std::fabs(std::stod(field[2]) - 0.005) < 1e-9) ++idle;
-      if (std::stoi(field[9]) > 1) ++substepped;
+      const double region = std::stod(field[12]);
+      if (std::stoi(field[9]) > 1) {
+        ++substepped;
+        EXPECT_GT(region, 0.0) << line;
+        EXPECT_LE(region, 1.0) << line;
+        if (region < 1.0) ++local;
+      } else {
+        EXPECT_EQ(region, 0.0) << line;
+      }
     }
     EXPECT_GT(idle, 0);
     EXPECT_GT(substepped, 0);
+    EXPECT_GT(local, 0);
   }
 
   const fs::path cut = scratch("cut");
