@@ -7,6 +7,7 @@
 // inertia tensor (the body frame is its principal frame); particles with equal principal moments
 // rotate exactly with w = L / I.
 #include "world_impl.hpp"
+#include "integrate_rows.hpp"
 
 #include <omp.h>
 
@@ -45,17 +46,37 @@ void World::Impl::first_half() {
   const double limit2 = 0.25 * settings.skin * settings.skin;
   std::vector<double>& worst_of = thread_worst;
   worst_of.assign(threads, 0.0);
+  detail::RotationBlockArgs ra;
+  ra.x = p.x.data()->data();
+  ra.v = p.v.data()->data();
+  ra.L = p.L.data()->data();
+  ra.w = p.w.data()->data();
+  ra.q = p.q.data()->coeffs().data();
+  ra.f = p.f.data()->data();
+  ra.t = p.t.data()->data();
+  ra.mass = p.mass.data();
+  ra.inertia = p.inertia.data()->data();
+  ra.dt = dt;
   run_parallel(team(), [&](int tid, int nth) {
+  constexpr int B = detail::kRotationBlock;
+  double block_R[9 * B];
   double worst = 0.0;
-  for (int i = static_cast<int>(static_cast<long>(np) * tid / nth),
-           end = static_cast<int>(static_cast<long>(np) * (tid + 1) / nth);
-       i < end; ++i) {
+  const int begin = static_cast<int>(static_cast<long>(np) * tid / nth),
+            end = static_cast<int>(static_cast<long>(np) * (tid + 1) / nth);
+  for (int i0 = begin; i0 < end; i0 += B) {
+    const int n = std::min(B, end - i0);
+    // Blocks of non-isotropic particles at once (integrate_rows.hpp), the rest one by one.
+    bool vectorised = true;
+    for (int l = 0; l < n; ++l) vectorised = vectorised && !p.isotropic[i0 + l];
+    vectorised = vectorised && detail::kick_drift_rotate_block(ra, i0, n, block_R);
+    for (int i = i0; i < i0 + n; ++i) {
+    Eigen::Quaterniond& q = p.q[i];
+    if (!vectorised) {
     const double m = p.mass[i];
     p.v[i] += (h / m) * p.f[i];
     p.L[i] += h * p.t[i];
     p.x[i] += dt * p.v[i];
     const Vec3& I = p.inertia[i];
-    Eigen::Quaterniond& q = p.q[i];
     if (p.isotropic[i]) {
       const Vec3 w = p.L[i] / I[0];
       p.w[i] = w;
@@ -77,6 +98,7 @@ void World::Impl::first_half() {
       q.normalize();
       p.w[i] = q * Lb.cwiseQuotient(I);
     }
+    }
     const Vec3& x = p.x[i];
     const Vec3& v = p.v[i];
     const Vec3& w = p.w[i];
@@ -85,7 +107,13 @@ void World::Impl::first_half() {
       s.pos[k0].x = x.x(), s.pos[k0].y = x.y(), s.pos[k0].z = x.z();
       s.vel[k0].x = v.x(), s.vel[k0].y = v.y(), s.vel[k0].z = v.z();
     } else {
-      const Eigen::Matrix3d R = q.toRotationMatrix();
+      Eigen::Matrix3d R;
+      if (vectorised) {
+        const double* r = block_R + 9 * (i - i0);
+        R << r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8];
+      } else {
+        R = q.toRotationMatrix();
+      }
       for (int k = k0; k < k1; ++k) {
         const Vec3 lever = R * s.body[k];
         const Vec3 u = v + w.cross(lever);
@@ -99,6 +127,7 @@ void World::Impl::first_half() {
       const double dx = s.pos[k].x - s.ref[k].x, dy = s.pos[k].y - s.ref[k].y,
                    dz = s.pos[k].z - s.ref[k].z;
       worst = std::max(worst, dx * dx + dy * dy + dz * dz);
+    }
     }
   }
   worst_of[tid] = worst;
