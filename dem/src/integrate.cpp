@@ -65,10 +65,10 @@ void World::Impl::first_half() {
             end = static_cast<int>(static_cast<long>(np) * (tid + 1) / nth);
   for (int i0 = begin; i0 < end; i0 += B) {
     const int n = std::min(B, end - i0);
-    // Blocks of non-isotropic particles at once (integrate_rows.hpp), the rest one by one.
-    bool vectorised = true;
+    // Full blocks of non-isotropic particles at once (integrate_rows.hpp), the rest one by one.
+    bool vectorised = n == B;
     for (int l = 0; l < n; ++l) vectorised = vectorised && !p.isotropic[i0 + l];
-    vectorised = vectorised && detail::kick_drift_rotate_block(ra, i0, n, block_R);
+    vectorised = vectorised && detail::kick_drift_rotate_block(ra, i0, block_R);
     for (int i = i0; i < i0 + n; ++i) {
     Eigen::Quaterniond& q = p.q[i];
     if (!vectorised) {

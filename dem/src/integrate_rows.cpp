@@ -42,34 +42,43 @@ constexpr double k2 = 1.0 / 2.0, k6 = 1.0 / 6.0, k12 = 1.0 / 12.0, k20 = 1.0 / 2
 }  // namespace
 
 SORTSIM_ROTATION_CLONES
-bool kick_drift_rotate_block(const RotationBlockArgs& a, int first, int n, double* __restrict R) {
+bool kick_drift_rotate_block(const RotationBlockArgs& a, int first, double* __restrict R) {
   constexpr int W = kRotationBlock;
-  double ox[3][W], ov[3][W], oL[3][W], oq[4][W], ow[3][W];
+  // Lanes in and out of structure-of-arrays copies: the lane loop then reads and writes contiguous
+  // rows only (with the particles' interleaved arrays in it GCC 12 kept it scalar).
+  double ix[3][W], iv[3][W], iL[3][W], iq[4][W], iF[3][W], iT[3][W], iI[3][W], im[W];
+  double ox[3][W], ov[3][W], oL[3][W], oq[4][W], ow[3][W], oR[9][W];
   const double dt = a.dt, h = 0.5 * dt;
-  const double* __restrict x = a.x + 3 * static_cast<long>(first);
-  const double* __restrict v = a.v + 3 * static_cast<long>(first);
-  const double* __restrict L = a.L + 3 * static_cast<long>(first);
-  const double* __restrict q = a.q + 4 * static_cast<long>(first);
-  const double* __restrict f = a.f + 3 * static_cast<long>(first);
-  const double* __restrict t = a.t + 3 * static_cast<long>(first);
-  const double* __restrict mass = a.mass + first;
-  const double* __restrict inertia = a.inertia + 3 * static_cast<long>(first);
+  {
+    const long p3 = 3 * static_cast<long>(first), p4 = 4 * static_cast<long>(first);
+    for (int l = 0; l < W; ++l) {
+      for (int d = 0; d < 3; ++d) {
+        ix[d][l] = a.x[p3 + 3 * l + d];
+        iv[d][l] = a.v[p3 + 3 * l + d];
+        iL[d][l] = a.L[p3 + 3 * l + d];
+        iF[d][l] = a.f[p3 + 3 * l + d];
+        iT[d][l] = a.t[p3 + 3 * l + d];
+        iI[d][l] = a.inertia[p3 + 3 * l + d];
+      }
+      for (int d = 0; d < 4; ++d) iq[d][l] = a.q[p4 + 4 * l + d];
+      im[l] = a.mass[first + l];
+    }
+  }
   double biggest = 0.0;
 #pragma omp simd reduction(max : biggest)
-  for (int l = 0; l < n; ++l) {
+  for (int l = 0; l < W; ++l) {
     // Kick and drift: p.v += (h / m) f; p.L += h t; p.x += dt v.
-    const double hm = h / mass[l];
-    double vel[3], am[3];
+    const double hm = h / im[l];
+    const double vel[3] = {iv[0][l] + hm * iF[0][l], iv[1][l] + hm * iF[1][l], iv[2][l] + hm * iF[2][l]};
+    const double am[3] = {iL[0][l] + h * iT[0][l], iL[1][l] + h * iT[1][l], iL[2][l] + h * iT[2][l]};
     for (int d = 0; d < 3; ++d) {
-      vel[d] = v[3 * l + d] + hm * f[3 * l + d];
-      am[d] = L[3 * l + d] + h * t[3 * l + d];
-      ox[d][l] = x[3 * l + d] + dt * vel[d];
+      ox[d][l] = ix[d][l] + dt * vel[d];
       ov[d][l] = vel[d];
       oL[d][l] = am[d];
     }
-    const double in[3] = {inertia[3 * l], inertia[3 * l + 1], inertia[3 * l + 2]};
-    double qv[3] = {q[4 * l], q[4 * l + 1], q[4 * l + 2]};
-    double qw = q[4 * l + 3];
+    const double in[3] = {iI[0][l], iI[1][l], iI[2][l]};
+    double qv[3] = {iq[0][l], iq[1][l], iq[2][l]};
+    double qw = iq[3][l];
     // Lb = q.conjugate() * L (Eigen's _transformVector: uv = u x v, uv += uv, v + w uv + u x uv).
     double lb[3];
     {
@@ -111,16 +120,15 @@ bool kick_drift_rotate_block(const RotationBlockArgs& a, int first, int n, doubl
       const double twx = tx * qw, twy = ty * qw, twz = tz * qw;
       const double txx = tx * qv[0], txy = ty * qv[0], txz = tz * qv[0];
       const double tyy = ty * qv[1], tyz = tz * qv[1], tzz = tz * qv[2];
-      double* r = R + 9 * l;
-      r[0] = 1.0 - (tyy + tzz);
-      r[1] = txy - twz;
-      r[2] = txz + twy;
-      r[3] = txy + twz;
-      r[4] = 1.0 - (txx + tzz);
-      r[5] = tyz - twx;
-      r[6] = txz - twy;
-      r[7] = tyz + twx;
-      r[8] = 1.0 - (txx + tyy);
+      oR[0][l] = 1.0 - (tyy + tzz);
+      oR[1][l] = txy - twz;
+      oR[2][l] = txz + twy;
+      oR[3][l] = txy + twz;
+      oR[4][l] = 1.0 - (txx + tzz);
+      oR[5][l] = tyz - twx;
+      oR[6][l] = txz - twy;
+      oR[7][l] = tyz + twx;
+      oR[8][l] = 1.0 - (txx + tyy);
     }
   }
   if (!(biggest < 1e-2)) return false;
@@ -129,7 +137,7 @@ bool kick_drift_rotate_block(const RotationBlockArgs& a, int first, int n, doubl
   double* __restrict Lo = a.L + 3 * static_cast<long>(first);
   double* __restrict wo = a.w + 3 * static_cast<long>(first);
   double* __restrict qo = a.q + 4 * static_cast<long>(first);
-  for (int l = 0; l < n; ++l) {
+  for (int l = 0; l < W; ++l) {
     for (int d = 0; d < 3; ++d) {
       xo[3 * l + d] = ox[d][l];
       vo[3 * l + d] = ov[d][l];
@@ -137,6 +145,7 @@ bool kick_drift_rotate_block(const RotationBlockArgs& a, int first, int n, doubl
       wo[3 * l + d] = ow[d][l];
     }
     for (int d = 0; d < 4; ++d) qo[4 * l + d] = oq[d][l];
+    for (int k = 0; k < 9; ++k) R[9 * l + k] = oR[k][l];
   }
   return true;
 }

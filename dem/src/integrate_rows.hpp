@@ -25,10 +25,11 @@ struct RotationBlockArgs {
   double dt;
 };
 
-// Particles [first, first + n), n <= kRotationBlock, none isotropic. Writes their new x, v, L, q, w
+// Particles [first, first + kRotationBlock), none isotropic (a fixed count: GCC 12 left the loop
+// scalar with a variable one). Writes their new x, v, L, q, w
 // and their rotation matrices (row-major, R[9 * lane + 3 * row + col]) and returns true; or
 // returns false and writes nothing when a half-angle of a sub-rotation reaches 1e-2 rad, beyond the
 // series of sincos_small (the caller then takes the scalar path, which calls sin and cos).
-bool kick_drift_rotate_block(const RotationBlockArgs& a, int first, int n, double* R);
+bool kick_drift_rotate_block(const RotationBlockArgs& a, int first, double* R);
 
 }  // namespace sortsim::dem::detail

@@ -78,8 +78,9 @@ Particles random_particles(int n, std::uint64_t seed, double spin) {
 
 TEST(DemIntegrateRows, BlockKernelGivesTheScalarPathsBits) {
   const double dt = 1.25e-5, h = 0.5 * dt;
-  for (int n : {1, 3, 8}) {
-    Particles ref = random_particles(n, 17 + n, 300.0);
+  const int n = detail::kRotationBlock;
+  for (std::uint64_t seed : {17, 18, 19}) {
+    Particles ref = random_particles(n, seed, 300.0);
     Particles blk = ref;
     std::vector<Eigen::Matrix3d> R_ref(n);
     for (int i = 0; i < n; ++i) {
@@ -99,7 +100,7 @@ TEST(DemIntegrateRows, BlockKernelGivesTheScalarPathsBits) {
       R_ref[i] = q.toRotationMatrix();
     }
     double R[9 * detail::kRotationBlock];
-    ASSERT_TRUE(detail::kick_drift_rotate_block(blk.args(dt), 0, n, R));
+    ASSERT_TRUE(detail::kick_drift_rotate_block(blk.args(dt), 0, R));
     auto same = [](const double* a, const double* b, int k) { return std::memcmp(a, b, k * sizeof(double)) == 0; };
     for (int i = 0; i < n; ++i) {
       SCOPED_TRACE(i);
@@ -117,12 +118,12 @@ TEST(DemIntegrateRows, BlockKernelGivesTheScalarPathsBits) {
 TEST(DemIntegrateRows, BlockKernelRefusesLargeAnglesAndWritesNothing) {
   // 40,000 rad/s for dt = 1e-5 s: half-angles of several 1e-2 rad about the axis nearest the spin.
   const double dt = 1e-5;
-  Particles p = random_particles(4, 5, 4000.0);
+  Particles p = random_particles(8, 5, 4000.0);
   for (auto& L : p.L) L = Vec3(4e4 * 4e-10 * 3.0, 0.0, 0.0);
   const Particles before = p;
   double R[9 * detail::kRotationBlock];
-  EXPECT_FALSE(detail::kick_drift_rotate_block(p.args(dt), 0, 4, R));
-  for (int i = 0; i < 4; ++i) {
+  EXPECT_FALSE(detail::kick_drift_rotate_block(p.args(dt), 0, R));
+  for (int i = 0; i < 8; ++i) {
     EXPECT_EQ(p.x[i], before.x[i]);
     EXPECT_EQ(p.L[i], before.L[i]);
     EXPECT_EQ(p.q[i].coeffs(), before.q[i].coeffs());
