@@ -31,6 +31,7 @@ set(fuzz_sources
     ${CMAKE_SOURCE_DIR}/core/src/config_scenario.cpp
     ${CMAKE_SOURCE_DIR}/core/src/config_tree.cpp
     ${CMAKE_SOURCE_DIR}/core/src/geometry.cpp
+    ${CMAKE_SOURCE_DIR}/core/src/registry.cpp
     ${CMAKE_SOURCE_DIR}/sorter/src/machine.cpp)
 set(fuzz_include_flags -I${CMAKE_SOURCE_DIR}/core/include -I${CMAKE_SOURCE_DIR}/sorter/include)
 foreach(d ${fuzz_eigen_inc})
@@ -45,6 +46,7 @@ add_custom_command(
           ${CMAKE_SOURCE_DIR}/core/include/sortsim/core/config.hpp
           ${CMAKE_SOURCE_DIR}/core/src/config_tree.hpp
           ${CMAKE_SOURCE_DIR}/core/include/sortsim/core/geometry.hpp
+          ${CMAKE_SOURCE_DIR}/core/include/sortsim/core/registry.hpp
           ${CMAKE_SOURCE_DIR}/sorter/include/sortsim/sorter/machine.hpp
   COMMENT "Building the libFuzzer target fuzz_scenario with ${SORTSIM_CLANGXX}"
   VERBATIM)
