@@ -35,8 +35,11 @@ feeder:
   mass_flow: 0.1          # kg/s = 100 g/s (paper)
 
 dem:
-  time_step: 1.25e-5      # s: 40 steps per camera sample, below 0.19 of the Rayleigh step of the smallest
-                          # sphere (1/60000 s is still accepted under the 0.25 bound); was 1e-5
+  time_step: 1.6666666666666667e-5  # s = 1/60000: 30 steps per camera sample, 0.20 of the Rayleigh step
+                          # of the smallest sphere (8.2e-5 s, r = 0.77 mm; refused above 0.25); a contact of
+                          # whole 4-8 mm clusters takes 30 or more steps (dem validation: restitution and
+                          # Hertz duration of 6 mm spheres at this step); was 1.25e-5 (1e-5 before); the
+                          # fates at both steps: docs/performance.md
   default_interaction:    # brick on brick: restitution 0.3-0.6, friction 0.5-0.7 (chosen, typical)
     restitution: 0.5
     friction: 0.6

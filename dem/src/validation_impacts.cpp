@@ -1,7 +1,7 @@
 // Validation of single contacts: restitution (sphere-wall and sphere-sphere) for e in
 // {0.3, 0.5, 0.9} at 0.1, 1 and 5 m/s, and the Hertz contact duration. Head-on impacts without
-// gravity or friction at the production time step (1e-5 s) and material (E 5e6 Pa, nu 0.25,
-// rho 1900 kg/m^3, 6 mm spheres).
+// gravity or friction at the scenarios' time step (dem.time_step, 1/60000 s) and material (E 5e6 Pa,
+// nu 0.25, rho 1900 kg/m^3, 6 mm spheres).
 #include "validation_cases.hpp"
 #include "validation_util.hpp"
 
@@ -13,6 +13,7 @@ namespace {
 
 constexpr double kDiameter = 0.006;
 constexpr double kDensity = 1900.0, kYoungs = 5e6, kPoisson = 0.25;
+constexpr double kProductionStep = 1.0 / 60000.0;  // scenarios/s1.yaml
 
 struct Impact {
   double restitution = NAN;
@@ -26,7 +27,7 @@ Impact impact(const std::string& model, double e, double v, bool wall) {
   // as dt / t_c (first order): measured off by up to 7 % with 33 steps per contact (1e-5 s), 2 %
   // with 160; 5e-7 s (650 steps) resolves the 3.3e-4 s contact. Hertz damping grows from zero
   // (d^1/4) and is within 0.2 % at the production step.
-  const double dt = model == "linear_spring_dashpot" ? 5e-7 : 1e-5;
+  const double dt = model == "linear_spring_dashpot" ? 5e-7 : kProductionStep;
   Settings s = settings_from_yaml(base_yaml(kDiameter, model, "none", e, 0.0, 0.0, dt));
   std::vector<geometry::Part> parts;
   if (wall) parts.push_back(plate("floor", Vec3::Zero(), Vec3::UnitZ(), 0.05));
@@ -86,7 +87,7 @@ std::vector<validation::Result> restitution(const std::string& model, bool wall)
           "", 0.0,
           std::string(wall ? "6 mm sphere on a steel plate" : "two 6 mm spheres head-on") +
               " at " + num(v) + " m/s, dt " +
-              (model == "linear_spring_dashpot" ? "5e-7 s (650 steps per contact)" : "1e-5 s")));
+              (model == "linear_spring_dashpot" ? "5e-7 s (650 steps per contact)" : "1/60000 s")));
     }
   return out;
 }
@@ -108,7 +109,7 @@ std::vector<validation::Result> hertz_duration() {
           im.duration, reference, 0.03,
           "Hertz: t_c = 2.868 (m*^2 / (R* E*^2 v))^(1/5) (Johnson 1985, Contact Mechanics, "
           "ch. 11)",
-          "s", 0.0, "e = 1, dt 1e-5 s, contact ends interpolated between steps"));
+          "s", 0.0, "e = 1, dt 1/60000 s, contact ends interpolated between steps"));
     }
   return out;
 }

@@ -43,6 +43,10 @@ TEST_P(IntegrationBrokenScenario, GivesItsErrorAndWritesNothing) {
   sortsim::sorter::RunOptions o;
   o.scenario_path = file.string();
   o.out_dir = out.string();
+  // Short: a file that stops being broken (a scenario default it relied on changed) fails in
+  // seconds with "ran without an error" instead of running the whole scenario. Not where the
+  // duration itself is what is broken.
+  if (GetParam().find("duration") == std::string::npos) o.duration = 0.002;
   std::string message;
   try {
     sortsim::sorter::run_scenario(o);
