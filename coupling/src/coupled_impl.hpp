@@ -105,6 +105,10 @@ struct CoupledSimulation::Impl {
                            double& others) const;
   template <class F>
   void for_each_cell(const detail::Stencil& st, F&& f) const;
+  // The same, only for the cells with k in [k_lo, k_hi) (after wrapping), in the same order: a
+  // thread that owns those planes scatters into them in particle order, as the serial loop does.
+  template <class F>
+  void for_each_cell_in_planes(const detail::Stencil& st, int k_lo, int k_hi, F&& f) const;
   // interphase.cpp
   void evaluate_forces();            // one evaluation at the start of an interval
   // jets.cpp
@@ -121,6 +125,12 @@ struct CoupledSimulation::Impl {
 // the caller applies the masks). Periodic axes wrap.
 template <class F>
 void CoupledSimulation::Impl::for_each_cell(const detail::Stencil& st, F&& f) const {
+  for_each_cell_in_planes(st, 0, axes[2].n, f);
+}
+
+template <class F>
+void CoupledSimulation::Impl::for_each_cell_in_planes(const detail::Stencil& st, int k_lo, int k_hi,
+                                                      F&& f) const {
   const int nx = axes[0].n, ny = axes[1].n, nz = axes[2].n;
   const double* wx = weights.data() + st.offset[0];
   const double* wy = weights.data() + st.offset[1];
@@ -128,6 +138,7 @@ void CoupledSimulation::Impl::for_each_cell(const detail::Stencil& st, F&& f) co
   for (int c = 0; c < st.count[2]; ++c) {
     int k = st.start[2] + c;
     if (k < 0 || k >= nz) k = ((k % nz) + nz) % nz;
+    if (k < k_lo || k >= k_hi) continue;
     for (int b = 0; b < st.count[1]; ++b) {
       int j = st.start[1] + b;
       if (j < 0 || j >= ny) j = ((j % ny) + ny) % ny;
