@@ -9,6 +9,8 @@
 #include "sortsim/coupling/coupled_simulation.hpp"
 #include "sortsim/dem/world.hpp"
 
+#include <omp.h>
+
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -109,6 +111,11 @@ struct CoupledSimulation::Impl {
   // thread that owns those planes scatters into them in particle order, as the serial loop does.
   template <class F>
   void for_each_cell_in_planes(const detail::Stencil& st, int k_lo, int k_hi, F&& f) const;
+  // Calls body(q, k_lo, k_hi) for every coupled particle q in order, on each thread with the planes
+  // of cells [k_lo, k_hi) it owns: a scatter into them through for_each_cell_in_planes sums every
+  // cell in the serial order, whatever the thread count.
+  template <class F>
+  void scatter_by_planes(F&& body) const;
   // interphase.cpp
   void evaluate_forces();            // one evaluation at the start of an interval
   // jets.cpp
@@ -150,6 +157,19 @@ void CoupledSimulation::Impl::for_each_cell_in_planes(const detail::Stencil& st,
         f(static_cast<int>(row + i), wx[a] * wyz);
       }
     }
+  }
+}
+
+template <class F>
+void CoupledSimulation::Impl::scatter_by_planes(F&& body) const {
+  const int nz = axes[2].n;
+  const long nc = static_cast<long>(coupled.size());
+#pragma omp parallel num_threads(nc >= 64 ? world.threads() : 1)
+  {
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    const int k_lo = static_cast<int>(static_cast<long>(nz) * t / nt);
+    const int k_hi = static_cast<int>(static_cast<long>(nz) * (t + 1) / nt);
+    for (long q = 0; q < nc; ++q) body(q, k_lo, k_hi);
   }
 }
 

@@ -3,8 +3,6 @@
 // and minus the drag as the air's momentum source. The model and its reasons: coupled_simulation.hpp.
 #include "coupled_impl.hpp"
 
-#include <omp.h>
-
 #include <algorithm>
 #include <cmath>
 
@@ -121,26 +119,17 @@ void CoupledSimulation::Impl::evaluate_forces() {
   if (!air) return;
   auto& source = air->momentum_source();
   std::fill(source.begin(), source.end(), Vec3::Zero());
-  // In particle order, each thread into its own planes of cells (the serial order in every cell).
-  const int nz = axes[2].n;
-  const long nc = static_cast<long>(coupled.size());
-#pragma omp parallel num_threads(nc >= 64 ? threads : 1)
-  {
-    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
-    const int k_lo = static_cast<int>(static_cast<long>(nz) * t / nt);
-    const int k_hi = static_cast<int>(static_cast<long>(nz) * (t + 1) / nt);
-    for (long q = 0; q < nc; ++q) {
-      const auto& st = stencils[q];
-      const Vec3 reaction = -drag_force[coupled[q]];
-      // Normalised over the cells that may carry a source (fluid, not next to an outlet); a
-      // particle whose kernel has none of those falls back to all its fluid cells.
-      const std::uint8_t mask = st.force_sum > 0.0 ? 2 : 1;
-      const double norm = 1.0 / (mask == 2 ? st.force_sum : st.fluid_sum);
-      for_each_cell_in_planes(st, k_lo, k_hi, [&](int c, double w) {
-        if (cell_flags[c] & mask) source[c] += (norm * w * inv_volume[c]) * reaction;
-      });
-    }
-  }
+  scatter_by_planes([&](long q, int k_lo, int k_hi) {
+    const auto& st = stencils[q];
+    const Vec3 reaction = -drag_force[coupled[q]];
+    // Normalised over the cells that may carry a source (fluid, not next to an outlet); a particle
+    // whose kernel has none of those falls back to all its fluid cells.
+    const std::uint8_t mask = st.force_sum > 0.0 ? 2 : 1;
+    const double norm = 1.0 / (mask == 2 ? st.force_sum : st.fluid_sum);
+    for_each_cell_in_planes(st, k_lo, k_hi, [&](int c, double w) {
+      if (cell_flags[c] & mask) source[c] += (norm * w * inv_volume[c]) * reaction;
+    });
+  });
   Vec3 source_sum = Vec3::Zero();
   const auto& g = air->grid();
   // What the air solver applies: sum over cells of S V (cfd/flow_solver.hpp).

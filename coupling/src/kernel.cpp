@@ -3,8 +3,6 @@
 // kernel and how wide: coupled_simulation.hpp.
 #include "coupled_impl.hpp"
 
-#include <omp.h>
-
 #include <algorithm>
 #include <cmath>
 
@@ -184,27 +182,19 @@ void CoupledSimulation::Impl::build_stencils() {
 
 void CoupledSimulation::Impl::deposit_void_fraction() {
   std::fill(solid.begin(), solid.end(), 0.0);
-  // Scatter in particle order, each thread into its own planes of cells: every cell's sum runs in
-  // the serial loop's order, so it does not depend on the thread count.
-  const int threads = world.threads(), nz = axes[2].n;
-  const long nc = static_cast<long>(coupled.size());
-#pragma omp parallel num_threads(nc >= 64 ? threads : 1)
-  {
-    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
-    const int k_lo = static_cast<int>(static_cast<long>(nz) * t / nt);
-    const int k_hi = static_cast<int>(static_cast<long>(nz) * (t + 1) / nt);
-    for (long q = 0; q < nc; ++q) {
-      const auto& p = particles[coupled[q]];
-      const auto& st = stencils[q];
-      const double volume = M_PI / 6.0 * std::pow(p.equivalent_diameter, 3);
-      // Kernel mass inside the domain (images included) is kept; the part on solid cells is moved
-      // onto the stencil's fluid cells.
-      const double scale = volume * st.total / st.fluid_sum;
-      for_each_cell_in_planes(st, k_lo, k_hi, [&](int c, double w) {
-        if (cell_flags[c] & 1) solid[c] += scale * w * inv_volume[c];
-      });
-    }
-  }
+  // In particle order, each thread into its own planes of cells: the sums do not depend on the
+  // thread count.
+  scatter_by_planes([&](long q, int k_lo, int k_hi) {
+    const auto& p = particles[coupled[q]];
+    const auto& st = stencils[q];
+    const double volume = M_PI / 6.0 * std::pow(p.equivalent_diameter, 3);
+    // Kernel mass inside the domain (images included) is kept; the part on solid cells is moved onto
+    // the stencil's fluid cells.
+    const double scale = volume * st.total / st.fluid_sum;
+    for_each_cell_in_planes(st, k_lo, k_hi, [&](int c, double w) {
+      if (cell_flags[c] & 1) solid[c] += scale * w * inv_volume[c];
+    });
+  });
   double lowest = 1.0;
   long long clamped = 0;
   for (std::size_t c = 0; c < solid.size(); ++c) {

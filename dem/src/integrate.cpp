@@ -7,7 +7,6 @@
 // inertia tensor (the body frame is its principal frame); particles with equal principal moments
 // rotate exactly with w = L / I.
 #include "world_impl.hpp"
-#include "integrate_rows.hpp"
 
 #include <omp.h>
 
@@ -15,48 +14,12 @@
 
 namespace sortsim::dem {
 
-namespace {
-
-// Free rotation about principal axis k for time h: the body turns by phi = h L_k / I_k, the
-// body-frame angular momentum turns by -phi (L fixed in the world frame).
-inline void rotate_about(int k, double h, Eigen::Quaterniond& q, Vec3& Lb, const Vec3& I) {
-  const double phi = h * Lb[k] / I[k];
-  if (phi == 0.0) return;
-  double sh, ch;
-  sincos_small(0.5 * phi, sh, ch);
-  const double s = 2.0 * sh * ch, c = (ch - sh) * (ch + sh);  // the full angle from the half
-  const int a = (k + 1) % 3, b = (k + 2) % 3;
-  const double la = Lb[a], lb = Lb[b];
-  Lb[a] = c * la + s * lb;
-  Lb[b] = -s * la + c * lb;
-  // q <- q (cos(phi/2), sin(phi/2) e_k), written out for the single non-zero vector component.
-  const double w0 = q.w();
-  const Vec3 v0 = q.vec();
-  q.w() = ch * w0 - sh * v0[k];
-  q.vec()[k] = ch * v0[k] + sh * w0;
-  q.vec()[a] = ch * v0[a] + sh * v0[b];
-  q.vec()[b] = ch * v0[b] - sh * v0[a];
-}
-
-}  // namespace
-
 void World::Impl::first_half() {
   const int np = static_cast<int>(p.size());
-  const double h = 0.5 * dt;
   const double limit2 = 0.25 * settings.skin * settings.skin;
   std::vector<double>& worst_of = thread_worst;
   worst_of.assign(threads, 0.0);
-  detail::RotationBlockArgs ra;
-  ra.x = p.x.data()->data();
-  ra.v = p.v.data()->data();
-  ra.L = p.L.data()->data();
-  ra.w = p.w.data()->data();
-  ra.q = p.q.data()->coeffs().data();
-  ra.f = p.f.data()->data();
-  ra.t = p.t.data()->data();
-  ra.mass = p.mass.data();
-  ra.inertia = p.inertia.data()->data();
-  ra.dt = dt;
+  const detail::RotationBlockArgs ra = rotation_block_args(p, dt);
   run_parallel(team(), [&](int tid, int nth) {
   constexpr int B = detail::kRotationBlock;
   double block_R[9 * B];
@@ -70,64 +33,36 @@ void World::Impl::first_half() {
     for (int l = 0; l < n; ++l) vectorised = vectorised && !p.isotropic[i0 + l];
     vectorised = vectorised && detail::kick_drift_rotate_block(ra, i0, block_R);
     for (int i = i0; i < i0 + n; ++i) {
-    Eigen::Quaterniond& q = p.q[i];
-    if (!vectorised) {
-    const double m = p.mass[i];
-    p.v[i] += (h / m) * p.f[i];
-    p.L[i] += h * p.t[i];
-    p.x[i] += dt * p.v[i];
-    const Vec3& I = p.inertia[i];
-    if (p.isotropic[i]) {
-      const Vec3 w = p.L[i] / I[0];
-      p.w[i] = w;
-      const double wn = w.norm();
-      if (wn > 0.0) {
-        double sh, ch;
-        sincos_small(0.5 * wn * dt, sh, ch);
-        const Vec3 axis = w * (sh / wn);
-        q = Eigen::Quaterniond(ch, axis.x(), axis.y(), axis.z()) * q;
-        q.normalize();
-      }
-    } else {
-      Vec3 Lb = q.conjugate() * p.L[i];
-      rotate_about(2, h, q, Lb, I);
-      rotate_about(1, h, q, Lb, I);
-      rotate_about(0, dt, q, Lb, I);
-      rotate_about(1, h, q, Lb, I);
-      rotate_about(2, h, q, Lb, I);
-      q.normalize();
-      p.w[i] = q * Lb.cwiseQuotient(I);
-    }
-    }
-    const Vec3& x = p.x[i];
-    const Vec3& v = p.v[i];
-    const Vec3& w = p.w[i];
-    const int k0 = p.first[i], k1 = k0 + p.count[i];
-    if (p.centred[i]) {
-      s.pos[k0].x = x.x(), s.pos[k0].y = x.y(), s.pos[k0].z = x.z();
-      s.vel[k0].x = v.x(), s.vel[k0].y = v.y(), s.vel[k0].z = v.z();
-    } else {
-      Eigen::Matrix3d R;
-      if (vectorised) {
-        const double* r = block_R + 9 * (i - i0);
-        R << r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8];
+      if (!vectorised) kick_drift_rotate(p, i, dt);
+      const Vec3& x = p.x[i];
+      const Vec3& v = p.v[i];
+      const Vec3& w = p.w[i];
+      const int k0 = p.first[i], k1 = k0 + p.count[i];
+      if (p.centred[i]) {
+        s.pos[k0].x = x.x(), s.pos[k0].y = x.y(), s.pos[k0].z = x.z();
+        s.vel[k0].x = v.x(), s.vel[k0].y = v.y(), s.vel[k0].z = v.z();
       } else {
-        R = q.toRotationMatrix();
+        Eigen::Matrix3d R;
+        if (vectorised) {
+          const double* r = block_R + 9 * (i - i0);
+          R << r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8];
+        } else {
+          R = p.q[i].toRotationMatrix();
+        }
+        for (int k = k0; k < k1; ++k) {
+          const Vec3 lever = R * s.body[k];
+          const Vec3 u = v + w.cross(lever);
+          s.pos[k].x = x.x() + lever.x(), s.pos[k].y = x.y() + lever.y(),
+          s.pos[k].z = x.z() + lever.z();
+          s.vel[k].x = u.x(), s.vel[k].y = u.y(), s.vel[k].z = u.z();
+        }
       }
       for (int k = k0; k < k1; ++k) {
-        const Vec3 lever = R * s.body[k];
-        const Vec3 u = v + w.cross(lever);
-        s.pos[k].x = x.x() + lever.x(), s.pos[k].y = x.y() + lever.y(),
-        s.pos[k].z = x.z() + lever.z();
-        s.vel[k].x = u.x(), s.vel[k].y = u.y(), s.vel[k].z = u.z();
+        s.omega[k].x = w.x(), s.omega[k].y = w.y(), s.omega[k].z = w.z();
+        const double dx = s.pos[k].x - s.ref[k].x, dy = s.pos[k].y - s.ref[k].y,
+                     dz = s.pos[k].z - s.ref[k].z;
+        worst = std::max(worst, dx * dx + dy * dy + dz * dz);
       }
-    }
-    for (int k = k0; k < k1; ++k) {
-      s.omega[k].x = w.x(), s.omega[k].y = w.y(), s.omega[k].z = w.z();
-      const double dx = s.pos[k].x - s.ref[k].x, dy = s.pos[k].y - s.ref[k].y,
-                   dz = s.pos[k].z - s.ref[k].z;
-      worst = std::max(worst, dx * dx + dy * dy + dz * dz);
-    }
     }
   }
   worst_of[tid] = worst;

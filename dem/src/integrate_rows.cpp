@@ -16,7 +16,7 @@ namespace {
 constexpr double k2 = 1.0 / 2.0, k6 = 1.0 / 6.0, k12 = 1.0 / 12.0, k20 = 1.0 / 20.0, k30 = 1.0 / 30.0,
                  k42 = 1.0 / 42.0;
 
-// rotate_about of integrate.cpp for axis k (a = k + 1, b = k + 2 mod 3), with its early return
+// rotate_about (world_impl.hpp) for axis k (a = k + 1, b = k + 2 mod 3), with its early return
 // and the series of sincos_small as selects; `biggest` keeps the largest half-angle (the series
 // holds below 1e-2 rad).
 #define SORTSIM_ROTATE(K, A, B, HH)                                                         \

@@ -2,7 +2,8 @@
 // angular velocity, rotation matrix), written lane by lane so that it vectorises across particles.
 // Built for the baseline x86-64 (SSE2) and, as clones picked at load time, for AVX2 and AVX-512
 // (GCC target_clones), with -ffp-contract=off: every lane does the scalar path's operations in its
-// order (integrate.cpp, Eigen's quaternion formulas written out), so every clone gives its bits.
+// order (kick_drift_rotate in world_impl.hpp, Eigen's quaternion formulas written out), so every
+// clone gives its bits.
 // Why: at S2's load this pass was 17 % of a run, a serial chain of five sub-rotations per particle
 // that one scalar particle at a time leaves the cores mostly idle on.
 #pragma once

@@ -7,6 +7,7 @@
 #pragma once
 
 #include "contact_model.hpp"
+#include "integrate_rows.hpp"
 #include "walls.hpp"
 
 #include "sortsim/core/rng.hpp"
@@ -221,6 +222,77 @@ inline void sincos_small(double x, double& s, double& c) {
     s = std::sin(x);
     c = std::cos(x);
   }
+}
+
+// Free rotation about principal axis k for time h: the body turns by phi = h L_k / I_k, the
+// body-frame angular momentum turns by -phi (L fixed in the world frame).
+inline void rotate_about(int k, double h, Eigen::Quaterniond& q, Vec3& Lb, const Vec3& I) {
+  const double phi = h * Lb[k] / I[k];
+  if (phi == 0.0) return;
+  double sh, ch;
+  sincos_small(0.5 * phi, sh, ch);
+  const double s = 2.0 * sh * ch, c = (ch - sh) * (ch + sh);  // the full angle from the half
+  const int a = (k + 1) % 3, b = (k + 2) % 3;
+  const double la = Lb[a], lb = Lb[b];
+  Lb[a] = c * la + s * lb;
+  Lb[b] = -s * la + c * lb;
+  // q <- q (cos(phi/2), sin(phi/2) e_k), written out for the single non-zero vector component.
+  const double w0 = q.w();
+  const Vec3 v0 = q.vec();
+  q.w() = ch * w0 - sh * v0[k];
+  q.vec()[k] = ch * v0[k] + sh * w0;
+  q.vec()[a] = ch * v0[a] + sh * v0[b];
+  q.vec()[b] = ch * v0[b] - sh * v0[a];
+}
+
+// The first half-step of particle i, one particle at a time (first_half in integrate.cpp; its block
+// kernel, integrate_rows.hpp, gives the same bits): kick v and L by dt/2, drift x by dt, rotate
+// freely (isotropic: about w; otherwise NO_SQUISH's five sub-rotations), set w.
+inline void kick_drift_rotate(ParticleArrays& p, int i, double dt) {
+  const double h = 0.5 * dt;
+  const double m = p.mass[i];
+  p.v[i] += (h / m) * p.f[i];
+  p.L[i] += h * p.t[i];
+  p.x[i] += dt * p.v[i];
+  const Vec3& I = p.inertia[i];
+  Eigen::Quaterniond& q = p.q[i];
+  if (p.isotropic[i]) {
+    const Vec3 w = p.L[i] / I[0];
+    p.w[i] = w;
+    const double wn = w.norm();
+    if (wn > 0.0) {
+      double sh, ch;
+      sincos_small(0.5 * wn * dt, sh, ch);
+      const Vec3 axis = w * (sh / wn);
+      q = Eigen::Quaterniond(ch, axis.x(), axis.y(), axis.z()) * q;
+      q.normalize();
+    }
+  } else {
+    Vec3 Lb = q.conjugate() * p.L[i];
+    rotate_about(2, h, q, Lb, I);
+    rotate_about(1, h, q, Lb, I);
+    rotate_about(0, dt, q, Lb, I);
+    rotate_about(1, h, q, Lb, I);
+    rotate_about(2, h, q, Lb, I);
+    q.normalize();
+    p.w[i] = q * Lb.cwiseQuotient(I);
+  }
+}
+
+// The particle arrays as the block kernel (integrate_rows.hpp) reads them.
+inline detail::RotationBlockArgs rotation_block_args(ParticleArrays& p, double dt) {
+  detail::RotationBlockArgs a;
+  a.x = p.x.data()->data();
+  a.v = p.v.data()->data();
+  a.L = p.L.data()->data();
+  a.w = p.w.data()->data();
+  a.q = p.q.data()->coeffs().data();
+  a.f = p.f.data()->data();
+  a.t = p.t.data()->data();
+  a.mass = p.mass.data();
+  a.inertia = p.inertia.data()->data();
+  a.dt = dt;
+  return a;
 }
 
 }  // namespace sortsim::dem
