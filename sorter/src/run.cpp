@@ -341,6 +341,14 @@ class Run {
                    {"render", timers_.get("render")},
                    {"sorter", timers_.get("sorter")},
                    {"output", timers_.get("output")}};
+    {
+      // The DEM's share by phase, this process only (a resumed run starts these at zero).
+      const dem::StepCost dc = sim_.world().cost();
+      j["dem_parts"] = {{"neighbour_lists_s", dc.neighbour_s}, {"pair_forces_s", dc.pair_forces_s},
+                        {"wall_forces_s", dc.wall_forces_s},   {"integration_s", dc.integration_s},
+                        {"feeder_s", dc.feeder_s},             {"steps", dc.steps},
+                        {"rebuilds", dc.rebuilds}};
+    }
     j["frames"] = frames_;
     if (sim_.coupling().enabled()) {
       const auto& cs = sim_.coupling().stats();

@@ -123,6 +123,67 @@ TEST(DemWorld, ContactsMatchBruteForce) {
   EXPECT_GT(w.cost().rebuilds, 1);
 }
 
+// A bed carried on a belt and falling off its end, without a feeder (an insertion rebuilds the
+// lists anyway): the lists must find every contact between rebuilds (checked at every third step).
+TEST(DemWorld, ContactsMatchBruteForceOnAMovingBelt) {
+  MiniMachine m;
+  const auto s = demtest::settings(demtest::two_classes("  threads: 2\n", "", 0.0));
+  World w(s, m.parts, m.domain, std::nullopt, 13);
+  Rng rng(3, 3);
+  for (int i = 0; i < 9; ++i)
+    for (int j = 0; j < 8; ++j)
+      for (int k = 0; k < 2; ++k) {
+        const int cls = (i + j + k) % 2;
+        w.add_particle(cls, w.class_shapes(cls)[rng.below(w.class_shapes(cls).size())], 0.005,
+                       Vec3(-0.085 + 0.01 * i, -0.035 + 0.01 * j, 0.006 + 0.01 * k),
+                       Eigen::Quaterniond::UnitRandom(),
+                       Vec3(rng.normal(), rng.normal(), rng.normal()) * 0.1);
+      }
+  long checked = 0;
+  std::vector<SphereState> sp;
+  for (int step = 0; step < 9000; ++step) {
+    w.step();
+    if (step % 3) continue;
+    // All pairs, swept along x (sorted; partners within the largest diameter).
+    sp.clear();
+    double r_max = 0.0;
+    for (std::size_t a = 0; a < w.sphere_count(); ++a) {
+      sp.push_back(w.sphere(a));
+      r_max = std::max(r_max, sp.back().radius);
+    }
+    std::sort(sp.begin(), sp.end(), [](const auto& a, const auto& b) { return a.centre.x() < b.centre.x(); });
+    long brute = 0;
+    for (std::size_t a = 0; a < sp.size(); ++a)
+      for (std::size_t b = a + 1; b < sp.size() && sp[b].centre.x() - sp[a].centre.x() < 2.0 * r_max; ++b)
+        if (sp[a].particle != sp[b].particle &&
+            (sp[a].centre - sp[b].centre).norm() < sp[a].radius + sp[b].radius)
+          ++brute;
+    ASSERT_EQ(w.cost().contacts, brute) << "step " << step;
+    checked += brute;
+  }
+  EXPECT_GT(checked, 5000);  // a bed, not a dilute stream
+  EXPECT_GT(w.cost().rebuilds, 5);
+}
+
+// A sphere flying fast at a wall from afar must meet it: the wall lists follow it in time.
+TEST(DemWorld, FastSphereFarFromAWallStillHitsIt) {
+  const auto s = demtest::settings(
+      "dem:\n  gravity: [0, 0, 0]\n  threads: 1\nfeeder: {mass_flow: 0}\n"
+      "particle_classes:\n  g: {feed_fraction: 1, shape: {kind: sphere}}\n");
+  auto plate = box_part("plate", geometry::Role::Wall, Vec3(0, 0, 0), Vec3(0.1, 0.1, 0.0));
+  World w(s, {plate}, geometry::Aabb{Vec3::Constant(-0.5), Vec3::Constant(0.5)}, std::nullopt, 1);
+  const auto id = w.add_particle(0, w.class_shapes(0)[0], 0.006, Vec3(0, 0, 0.2),
+                                 Eigen::Quaterniond::Identity(), Vec3(0, 0, -8.0));
+  double lowest = 1.0;
+  for (int k = 0; k < 4000; ++k) {
+    w.step();
+    lowest = std::min(lowest, w.particle(w.index_of(id)).position.z());
+  }
+  const auto p = w.particle(w.index_of(id));
+  EXPECT_GT(p.velocity.z(), 0.0);        // it bounced
+  EXPECT_GT(lowest, 0.003 - 0.0015);     // and never sank by half its radius
+}
+
 TEST(DemWorld, SameSeedSameThreadsIsBitIdentical) {
   MiniMachine m;
   const auto s = demtest::settings(mini_yaml(2));

@@ -198,6 +198,15 @@ TEST_F(IntegrationEndToEnd, SortsAndAKilledRunResumesExactly) {
   EXPECT_LE(before, wall_to_checkpoint) << times;
   EXPECT_LE(total - before, wall_resumed) << times;
   EXPECT_EQ(a["wall_s"]["before_resume"].get<double>(), 0.0);
+  // The DEM's phases: inside the DEM's time, and a step count that fits the simulated time.
+  const auto& dp = a["dem_parts"];
+  double phases = 0.0;
+  for (const char* k : {"neighbour_lists_s", "pair_forces_s", "wall_forces_s", "integration_s", "feeder_s"})
+    phases += dp[k].get<double>();
+  EXPECT_GT(phases, 0.0);
+  EXPECT_LE(phases, 1.01 * a["wall_s"]["dem"].get<double>() + 0.01) << dp.dump();
+  EXPECT_GE(dp["rebuilds"].get<long long>(), 1);
+  EXPECT_LE(dp["rebuilds"].get<long long>(), dp["steps"].get<long long>());
   EXPECT_LE(b["wall_s"]["dem"].get<double>() + b["wall_s"]["cfd"].get<double>(), b["wall_s"]["total"].get<double>());
   EXPECT_EQ(a["counts"], b["counts"]);
   EXPECT_EQ(a["activations"], b["activations"]);
