@@ -261,20 +261,18 @@ void World::Impl::rebuild() {
           for (int dj = -1; dj <= 1; ++dj) {
             const int j = cj + dj;
             if (j < 0 || j >= g.ny) continue;
-            for (int di = -1; di <= 1; ++di) {
-              const int ii = ci + di;
-              if (ii < 0 || ii >= g.nx) continue;
-              const long c = g.index(ii, j, k);
-              for (int q = g.start[c]; q < g.start[c + 1]; ++q) {
-                const int jj = g.items[q];
-                if (jj <= i || s.owner[jj] == oi) continue;
-                const P4& pj = s.pos[jj];
-                const double dx = pi.x - pj.x, dy = pi.y - pj.y, dz = pi.z - pj.z;
-                const double cut = pi.w + pj.w + skin;
-                if (dx * dx + dy * dy + dz * dz < cut * cut) {
-                  pairs.push_back(jj);
-                  ++counts[i - i0];
-                }
+            // The three cells along x are consecutive in the cell list: one range.
+            const int q0 = g.start[g.index(std::max(ci - 1, 0), j, k)];
+            const int q1 = g.start[g.index(std::min(ci + 1, g.nx - 1), j, k) + 1];
+            for (int q = q0; q < q1; ++q) {
+              const int jj = g.items[q];
+              if (jj <= i || s.owner[jj] == oi) continue;
+              const P4& pj = s.pos[jj];
+              const double dx = pi.x - pj.x, dy = pi.y - pj.y, dz = pi.z - pj.z;
+              const double cut = pi.w + pj.w + skin;
+              if (dx * dx + dy * dy + dz * dz < cut * cut) {
+                pairs.push_back(jj);
+                ++counts[i - i0];
               }
             }
           }
