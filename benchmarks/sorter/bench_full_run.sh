@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The sorter in the loop end to end: wall time and real-time factor of `sortsim run`,
-# broken down by part (results.json's wall_s: dem, cfd, coupling, render, sorter, output), with the
-# run's TNR/TPR (deterministic for a scenario, seed and thread count: a change there is a change of
+# broken down by part (results.json's wall_s: dem, cfd, coupling, render, sorter, output) and the
+# DEM by phase (dem_parts: neighbour lists, pair and wall forces, integration, feeder, rebuilds), with
+# the run's TNR/TPR (deterministic for a scenario, seed and thread count: a change there is a change of
 # results, not noise).
 #
 # Default: S1 with predictive tracking for FEED_S seconds of feeding (1 s; 0.3 s with
