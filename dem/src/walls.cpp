@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <variant>
 
 namespace sortsim::dem::detail {
@@ -16,6 +17,40 @@ Aabb box_of_points(const std::vector<Vec3>& pts) {
   Aabb b;
   for (const auto& p : pts) b.extend(p);
   return b;
+}
+// geometry::closest_surface_point for a box whose axes are the identity, without the rotations:
+// the same values (a product with the identity only adds zeros), a third of the work. The belt is
+// such a box, and every particle on it queries it at every step.
+WallHit query_aligned_box(const geometry::Box& b, const Vec3& p) {
+  const Vec3 local = p - b.centre;
+  const Vec3& h = b.half_extent;
+  const Vec3 clamped = local.cwiseMax(-h).cwiseMin(h);
+  WallHit hit;
+  const Vec3 d = local - clamped;
+  if (d.squaredNorm() > 0.0) {  // outside
+    hit.distance = d.norm();
+    hit.point = b.centre + clamped;
+    hit.normal = d / hit.distance;
+    return hit;
+  }
+  // Inside (or on a plate): push out through the nearest face.
+  int axis = 0;
+  double best = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 3; ++i) {
+    const double gap = h[i] - std::fabs(local[i]);
+    if (gap < best) {
+      best = gap;
+      axis = i;
+    }
+  }
+  Vec3 q = local;
+  const double side = local[axis] >= 0.0 ? 1.0 : -1.0;
+  q[axis] = side * h[axis];
+  hit.point = b.centre + q;
+  hit.normal = Vec3::Zero();
+  hit.normal[axis] = side;
+  hit.distance = -best;
+  return hit;
 }
 }  // namespace
 
@@ -65,6 +100,7 @@ void Walls::build(const std::vector<geometry::Part>& parts, const std::vector<Wa
       e.kind = ElementKind::Box;
       e.part = part_index;
       e.box = *b;
+      e.axis_aligned = b->axes == geometry::Mat3::Identity();
       e.bounds = w.bounds;
       w.solid = b->half_extent.minCoeff() > 0.0;
       elements_.push_back(e);
@@ -149,6 +185,7 @@ WallHit Walls::query_reference(const WallElement& e, const Vec3& p) const {
   WallHit h;
   switch (e.kind) {
     case ElementKind::Box: {
+      if (e.axis_aligned) return query_aligned_box(e.box, p);
       const auto sp = geometry::closest_surface_point(e.box, p);
       h.point = sp.point;
       h.normal = sp.normal;

@@ -33,6 +33,7 @@ struct WallElement {
   Vec3 a = Vec3::Zero(), b = Vec3::Zero(), c = Vec3::Zero();  // triangle, reference pose
   int vertex[3] = {-1, -1, -1};
   Aabb bounds;                 // reference pose
+  bool axis_aligned = false;   // a box with the identity as its axes (the belt): a shorter query
 };
 
 struct WallPart {

@@ -3,6 +3,7 @@
 #include "dem_test_util.hpp"
 
 #include "walls.hpp"
+#include "sortsim/core/rng.hpp"
 
 #include <gtest/gtest.h>
 
@@ -103,4 +104,33 @@ TEST(DemWalls, BeltEndIsOneSurface) {
     return w.particle(0).position.z();
   };
   EXPECT_NEAR(height({belt, drum}, -0.0005), height({belt}, -0.0005), 1e-9);
+}
+
+// The belt's box has the identity as its axes and takes a shorter query (walls.cpp): it must
+// give the general query's values, outside, inside, and on a plate.
+TEST(DemWalls, AxisAlignedBoxQueryIsTheGeneralOne) {
+  for (const double thickness : {0.02, 0.0}) {
+    geometry::Box b;
+    b.centre = Vec3(0.01, -0.02, 0.03);
+    b.half_extent = Vec3(0.05, 0.04, thickness);
+    geometry::Part part;
+    part.name = "belt";
+    part.role = geometry::Role::Belt;
+    part.shape = b;
+    detail::Walls walls;
+    walls.build({part}, {}, [](const std::string&, const std::string&) { return 0; });
+    ASSERT_TRUE(walls.elements()[0].axis_aligned);
+    Rng rng(9, 9);
+    for (int k = 0; k < 2000; ++k) {
+      const Vec3 p = b.centre + Vec3(rng.uniform(-0.08, 0.08), rng.uniform(-0.07, 0.07),
+                                     rng.uniform(-0.05, 0.05));
+      const detail::WallHit h = walls.query(0, p);
+      const geometry::SurfacePoint sp = geometry::closest_surface_point(b, p);
+      ASSERT_EQ(h.distance, sp.distance) << p.transpose();
+      for (int d = 0; d < 3; ++d) {
+        ASSERT_EQ(h.point[d], sp.point[d]) << p.transpose();
+        ASSERT_EQ(h.normal[d], sp.normal[d]) << p.transpose();
+      }
+    }
+  }
 }
