@@ -25,16 +25,14 @@ Vec3 any_perpendicular(const Vec3& n) {
 }
 }  // namespace
 
-SurfacePoint closest_surface_point(const Box& b, const Vec3& p) {
-  const Vec3 local = b.axes.transpose() * (p - b.centre);
-  const Vec3& h = b.half_extent;
+SurfacePoint closest_surface_point_in_frame(const Vec3& h, const Vec3& local) {
   const Vec3 clamped = local.cwiseMax(-h).cwiseMin(h);
   SurfacePoint sp;
   if ((local - clamped).squaredNorm() > 0.0) {  // outside
     const Vec3 d = local - clamped;
     sp.distance = d.norm();
-    sp.point = b.centre + b.axes * clamped;
-    sp.normal = b.axes * (d / sp.distance);
+    sp.point = clamped;
+    sp.normal = d / sp.distance;
     return sp;
   }
   // Inside (or on a plate): push out through the nearest face.
@@ -47,12 +45,19 @@ SurfacePoint closest_surface_point(const Box& b, const Vec3& p) {
       axis = i;
     }
   }
-  Vec3 q = local;
   const double side = local[axis] >= 0.0 ? 1.0 : -1.0;
-  q[axis] = side * h[axis];
-  sp.point = b.centre + b.axes * q;
-  sp.normal = b.axes.col(axis) * side;
+  sp.point = local;
+  sp.point[axis] = side * h[axis];
+  sp.normal = Vec3::Zero();
+  sp.normal[axis] = side;
   sp.distance = -best;
+  return sp;
+}
+
+SurfacePoint closest_surface_point(const Box& b, const Vec3& p) {
+  SurfacePoint sp = closest_surface_point_in_frame(b.half_extent, b.axes.transpose() * (p - b.centre));
+  sp.point = b.centre + b.axes * sp.point;
+  sp.normal = b.axes * sp.normal;
   return sp;
 }
 

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <variant>
 
 namespace sortsim::dem::detail {
@@ -17,40 +16,6 @@ Aabb box_of_points(const std::vector<Vec3>& pts) {
   Aabb b;
   for (const auto& p : pts) b.extend(p);
   return b;
-}
-// geometry::closest_surface_point for a box whose axes are the identity, without the rotations:
-// the same values (a product with the identity only adds zeros), a third of the work. The belt is
-// such a box, and every particle on it queries it at every step.
-WallHit query_aligned_box(const geometry::Box& b, const Vec3& p) {
-  const Vec3 local = p - b.centre;
-  const Vec3& h = b.half_extent;
-  const Vec3 clamped = local.cwiseMax(-h).cwiseMin(h);
-  WallHit hit;
-  const Vec3 d = local - clamped;
-  if (d.squaredNorm() > 0.0) {  // outside
-    hit.distance = d.norm();
-    hit.point = b.centre + clamped;
-    hit.normal = d / hit.distance;
-    return hit;
-  }
-  // Inside (or on a plate): push out through the nearest face.
-  int axis = 0;
-  double best = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < 3; ++i) {
-    const double gap = h[i] - std::fabs(local[i]);
-    if (gap < best) {
-      best = gap;
-      axis = i;
-    }
-  }
-  Vec3 q = local;
-  const double side = local[axis] >= 0.0 ? 1.0 : -1.0;
-  q[axis] = side * h[axis];
-  hit.point = b.centre + q;
-  hit.normal = Vec3::Zero();
-  hit.normal[axis] = side;
-  hit.distance = -best;
-  return hit;
 }
 }  // namespace
 
@@ -185,9 +150,11 @@ WallHit Walls::query_reference(const WallElement& e, const Vec3& p) const {
   WallHit h;
   switch (e.kind) {
     case ElementKind::Box: {
-      if (e.axis_aligned) return query_aligned_box(e.box, p);
-      const auto sp = geometry::closest_surface_point(e.box, p);
-      h.point = sp.point;
+      // The belt's box has the identity as its axes: its frame is the world's but for the centre.
+      const auto sp = e.axis_aligned
+                          ? geometry::closest_surface_point_in_frame(e.box.half_extent, p - e.box.centre)
+                          : geometry::closest_surface_point(e.box, p);
+      h.point = e.axis_aligned ? Vec3(e.box.centre + sp.point) : sp.point;
       h.normal = sp.normal;
       h.distance = sp.distance;
       break;

@@ -95,6 +95,10 @@ struct Part {
 
 SurfacePoint closest_surface_point(const Shape& s, const Vec3& p);
 SurfacePoint closest_surface_point(const Box& b, const Vec3& p);
+// The same in the box's own frame: `local` is the query point relative to the centre along the
+// box's axes; point and normal come back in that frame (what a box with the identity as its axes
+// needs, without the rotations).
+SurfacePoint closest_surface_point_in_frame(const Vec3& half_extent, const Vec3& local);
 SurfacePoint closest_surface_point(const Cylinder& c, const Vec3& p);
 SurfacePoint closest_surface_point(const TriangleMesh& m, const Vec3& p);  // O(triangles)
 
