@@ -198,7 +198,7 @@ TEST_F(IntegrationEndToEnd, SortsAndAKilledRunResumesExactly) {
   EXPECT_LE(before, wall_to_checkpoint) << times;
   EXPECT_LE(total - before, wall_resumed) << times;
   EXPECT_EQ(a["wall_s"]["before_resume"].get<double>(), 0.0);
-  // The DEM's phases: inside the DEM's time, and a step count that fits the simulated time.
+  // The DEM's phases: inside the DEM's time, and no more rebuilds than steps.
   const auto& dp = a["dem_parts"];
   double phases = 0.0;
   for (const char* k : {"neighbour_lists_s", "pair_forces_s", "wall_forces_s", "integration_s", "feeder_s"})
