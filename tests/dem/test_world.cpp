@@ -223,10 +223,21 @@ TEST(DemWorld, ResumedRunIsBitIdentical) {
     EXPECT_EQ(all_a[k].id, all_b[k].id);
     EXPECT_EQ(all_a[k].time, all_b[k].time);
   }
+  // Field by field: ParticleRecord has padding after class_index whose bytes nothing sets, so a
+  // memcmp over the structs compared garbage (it failed about once in 20 runs).
   ASSERT_EQ(a.records().size(), b.records().size());
-  EXPECT_EQ(std::memcmp(a.records().data(), b.records().data(),
-                        a.records().size() * sizeof(ParticleRecord)),
-            0);
+  const auto same = [](double x, double y) { return std::memcmp(&x, &y, sizeof x) == 0; };
+  for (std::size_t k = 0; k < a.records().size(); ++k) {
+    const auto &ra = a.records()[k], &rb = b.records()[k];
+    EXPECT_EQ(ra.id, rb.id);
+    EXPECT_EQ(ra.class_index, rb.class_index);
+    EXPECT_TRUE(same(ra.mass, rb.mass)) << "record " << k;
+    EXPECT_TRUE(same(ra.equivalent_diameter, rb.equivalent_diameter)) << "record " << k;
+    EXPECT_TRUE(same(ra.inserted_at, rb.inserted_at)) << "record " << k;
+    EXPECT_EQ(ra.fate, rb.fate);
+    EXPECT_EQ(ra.hopper, rb.hopper);
+    EXPECT_TRUE(same(ra.fate_time, rb.fate_time)) << "record " << k;
+  }
 }
 
 TEST(DemWorld, FeederDeliversMassFlowPerClassWithoutOverlap) {
