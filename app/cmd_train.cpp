@@ -50,6 +50,10 @@ void setup(CLI::App& sub) {
   sub.add_option("--init", o.init_path,
                  "Start from this model's weights (same preset) instead of fresh ones, e.g. to teach "
                  "a window-trained model to carry its state (--mode streaming)");
+  sub.add_option("--standardisation", o.standardisation,
+                 "The inputs' standardisation: data (the first --data's channel means and "
+                 "variances) or init (the --init model's, which its first layer learnt)")
+      ->capture_default_str()->check(check::one_of({"data", "init"}));
   sub.add_option("--seed", seed, "Seed of the initial weights and the data order")
       ->capture_default_str()->check(check::non_negative());
   sub.add_option("--threads", o.threads, "OpenMP threads (0: the default)")->check(check::non_negative());

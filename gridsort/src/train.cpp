@@ -108,6 +108,7 @@ json options_json(const TrainOptions& o, const Dataset& data, int data_frames,
           {"outputs_per_sequence", o.outputs_per_sequence},
           {"sequence_stride", o.sequence_stride},
           {"initialised_from", o.init_path},
+          {"standardisation", o.standardisation},
           {"seed", o.seed},
           {"max_batches_per_epoch", o.max_batches_per_epoch},
           {"threads", o.threads}};
@@ -242,6 +243,7 @@ TrainReport train(const TrainOptions& o_in) {
     o.outputs_per_sequence = so.at("outputs_per_sequence").get<int>();
     o.sequence_stride = so.value("sequence_stride", 0);  // absent in checkpoints before 2026-12-24
     o.init_path = so.value("initialised_from", std::string());
+    o.standardisation = so.value("standardisation", std::string("data"));  // before 2026-12-25
     o.seed = so.at("seed").get<std::uint64_t>();
     o.max_batches_per_epoch = so.at("max_batches_per_epoch").get<long long>();
     for (const auto& e : checkpoint_header.at("history")) report.epochs.push_back(epoch_from_json(e));
@@ -280,6 +282,25 @@ TrainReport train(const TrainOptions& o_in) {
       g.mass_flow_min = std::min(g.mass_flow_min, before.mass_flow_min);
       g.mass_flow_max = std::max(g.mass_flow_max, before.mass_flow_max);
     }
+    // The first layer learnt the init's standardisation; another one shifts every input.
+    const Standardisation &was = before.standardisation, &now = g.standardisation;
+    double shift = 0.0;  // largest change of a channel's mean, in the init's standard deviations
+    for (int c = 0; c < 3; ++c)
+      shift = std::max(shift, std::fabs(now.mean[c] - was.mean[c]) / std::sqrt(was.variance[c]));
+    if (o.standardisation == "init") {
+      g.standardisation = was;
+    } else if (shift > 0.1) {
+      char msg[320];
+      std::snprintf(msg, sizeof msg,
+                    "train: '%s' standardises its inputs with channel means %.1f %.1f %.1f, the "
+                    "--init model with %.1f %.1f %.1f (a shift of %.2f of its standard deviation): "
+                    "training re-learns the first layer; --standardisation init keeps the model's",
+                    o.data_dir.c_str(), now.mean[0], now.mean[1], now.mean[2], was.mean[0],
+                    was.mean[1], was.mean[2], shift);
+      warn(msg);
+    }
+  } else if (o.standardisation == "init") {
+    throw std::invalid_argument("--standardisation init needs --init MODEL");
   }
   // A training item: (data set, first input frame), the sets one after the other.
   std::vector<std::pair<int, int>> items;
@@ -378,7 +399,7 @@ TrainReport train(const TrainOptions& o_in) {
         in_frames = torch::cat(ins);
         t_frames = torch::cat(ts);
       }
-      const auto x = standardise(in_frames, di.standardisation, m.device)
+      const auto x = standardise(in_frames, mi.geometry.standardisation, m.device)
                          .view({B, L, 3, mi.spec.input_height_px, mi.spec.input_width_px});
       const auto y = t_frames.to(torch::kInt64).to(m.device);
       optimizer.zero_grad();

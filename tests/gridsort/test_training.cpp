@@ -175,8 +175,23 @@ TEST(GridsortTraining, FineTuningKeepsTheRangeOfFeedsTrainedOn) {
   EXPECT_EQ(kinematics_mismatch(g, 0.0, 0.1), "");
   EXPECT_EQ(kinematics_mismatch(g, 0.0, 0.5), "");
   EXPECT_NE(kinematics_mismatch(g, 0.0, 0.6).find("trained 100-400 g/s"), std::string::npos);
-  // Trained afresh on the dense feed alone: that feed only.
+  // The inputs' standardisation: the data's unless the --init model's is asked for.
+  const Standardisation s_dense = Dataset::open(dense).info().standardisation;
+  const Standardisation s_base = g0.standardisation;
+  ASSERT_NE(s_dense.mean, s_base.mean) << "the tiny feeds should differ in brightness";
+  EXPECT_EQ(g.standardisation.mean, s_dense.mean);
+  EXPECT_EQ(g.standardisation.variance, s_dense.variance);
+  o.standardisation = "init";
+  train(o);
+  const ModelGeometry gi = Model::load(tuned).info().geometry;
+  EXPECT_EQ(gi.standardisation.mean, s_base.mean);
+  EXPECT_EQ(gi.standardisation.variance, s_base.variance);
+  EXPECT_NE(Model::load(tuned).info().training_json.find("\"standardisation\":\"init\""),
+            std::string::npos);
+  // Trained afresh on the dense feed alone: that feed only; there is no model to keep it from.
   o.init_path.clear();
+  EXPECT_THROW(train(o), std::invalid_argument);
+  o.standardisation = "data";
   train(o);
   EXPECT_DOUBLE_EQ(Model::load(tuned).info().geometry.mass_flow_min, 0.4);
   for (const auto& p : {base, tuned}) {

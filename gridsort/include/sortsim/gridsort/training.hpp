@@ -35,6 +35,9 @@ struct TrainOptions {
   // Initial weights from this model file instead of fresh ones (fine-tuning, e.g. a window-trained
   // model taught to carry its state); its architecture must be the preset's.
   std::string init_path;
+  // The inputs' standardisation: "data" (data_dir's) or "init" (the --init model's, which its
+  // first layer learnt; for fine-tuning on a feed of other brightness, e.g. a denser one).
+  std::string standardisation = "data";
   std::uint64_t seed = 1;        // weights (torch::manual_seed) and data order
   int threads = 0;               // 0: the OpenMP default
   std::string device = "cpu";
