@@ -23,7 +23,9 @@ if(NOT probe_rc EQUAL 0)
 endif()
 
 get_target_property(fuzz_eigen_inc Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
-set(fuzz_bin ${CMAKE_CURRENT_BINARY_DIR}/fuzz_scenario)
+# The program is not named after its target: Ninja refuses a custom target whose name is also the
+# path of its output ("multiple rules generate tests/fuzz/fuzz_scenario").
+set(fuzz_bin ${CMAKE_CURRENT_BINARY_DIR}/fuzz_scenario_fuzzer)
 set(fuzz_sources
     ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_scenario.cpp
     ${CMAKE_SOURCE_DIR}/core/src/config.cpp
