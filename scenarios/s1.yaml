@@ -120,6 +120,8 @@ algorithm:
                             # blobs are wider than the particles, and a surer pixel blows fewer
                             # neighbours. Streaming default model, demo seeds 1, 2, 7 and full S1:
                             # 0.7 above 0.6 in TPR at the same TNR (docs/results.md, 2026-12-24)
+                            # Stage 5 of the default: 0.6, 0.7, 0.8 the same within the noise of
+                            # three demo seeds (docs/results.md, 2026-12-25)
 
 output:
   vtk_interval: 0.1       # s: 300 frames over the run is enough to watch it in ParaView
