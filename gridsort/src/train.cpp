@@ -254,6 +254,8 @@ TrainReport train(const TrainOptions& o_in) {
   const int T_out = o.mode == RunMode::window ? 1 : o.outputs_per_sequence;
   if (T_out < 1) throw std::invalid_argument("--outputs must be at least 1");
   if (o.sequence_stride < 0) throw std::invalid_argument("--stride must be >= 0");
+  if (o.standardisation != "data" && o.standardisation != "init")
+    throw std::invalid_argument("--standardisation must be 'data' or 'init', not '" + o.standardisation + "'");
   const int stride = o.sequence_stride > 0 ? o.sequence_stride : T_out;
   const int L = W + T_out - 1;  // input frames per training item
   ModelInfo mi;

@@ -191,6 +191,8 @@ TEST(GridsortTraining, FineTuningKeepsTheRangeOfFeedsTrainedOn) {
   // Trained afresh on the dense feed alone: that feed only; there is no model to keep it from.
   o.init_path.clear();
   EXPECT_THROW(train(o), std::invalid_argument);
+  o.standardisation = "Init";  // a misspelt choice is refused, not taken as "data"
+  EXPECT_THROW(train(o), std::invalid_argument);
   o.standardisation = "data";
   train(o);
   EXPECT_DOUBLE_EQ(Model::load(tuned).info().geometry.mass_flow_min, 0.4);
