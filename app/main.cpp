@@ -2,6 +2,7 @@
 #include "command.hpp"
 
 #include "sortsim/core/config.hpp"
+#include "sortsim/core/memory.hpp"
 #include "sortsim/core/progress.hpp"
 #include "sortsim/sorter/run.hpp"
 
@@ -64,6 +65,7 @@ void run_guarded(const std::string& name, const std::function<void()>& body) {
 
 int main(int argc, char** argv) {
   using namespace sortsim::app;
+  sortsim::keep_freed_memory();
   CLI::App app{
       "sortsim: a simulator of an optical belt sorter (DEM particles, air jets, area-scan camera) "
       "with the sorting algorithm in the loop.\nUse 'sortsim COMMAND --help' for a command's options."};

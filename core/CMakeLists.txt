@@ -7,6 +7,7 @@ add_library(sortsim_core
   src/config_tree.cpp
   src/geometry.cpp
   src/io.cpp
+  src/memory.cpp
   src/progress.cpp
   src/registry.cpp
   src/validation.cpp

@@ -1,5 +1,6 @@
 // GridSort speed on this machine: network time per camera frame for both presets, window and
-// streaming, on 1 and 2 threads, and the time of one training step (batch 8). The frames are the
+// streaming, on 1 and 2 threads, in float32 and bfloat16 (metric names end in _bf16), and the time
+// of one training step (batch 8). The frames are the
 // synthetic belt at the default camera's 408 x 293 px, cut by the paper's split; the weights are
 // fresh (speed does not depend on them). JSON lines (benchmarks/README.md); each line carries the
 // process CPU seconds per frame and the load average, since the host's other work moves wall-clock
@@ -7,8 +8,10 @@
 //
 //   bench_gridsort              all of it
 //   SORTSIM_BENCH_QUICK=1       fewer frames, and no paper-preset training step
+//   SORTSIM_BENCH_FILTER=TEXT   only the metrics whose name contains TEXT (e.g. fast_streaming_t2)
 // Goal: streaming under 5 ms per frame on 2 cores (a 200 fps camera on a CPU). The paper:
 // 58 ms per (window) call on an RTX 2080 Ti.
+#include "sortsim/core/memory.hpp"
 #include "sortsim/gridsort/dataset.hpp"
 #include "sortsim/gridsort/model.hpp"
 #include "sortsim/gridsort/synthetic.hpp"
@@ -66,7 +69,13 @@ void print(const std::string& bench, const std::string& metric, double value, co
 }  // namespace
 
 int main() {
+  sortsim::keep_freed_memory();  // as sortsim does: the loop's figures
   const bool quick = std::getenv("SORTSIM_BENCH_QUICK") != nullptr;
+  const char* filter_env = std::getenv("SORTSIM_BENCH_FILTER");
+  const std::string filter = filter_env ? filter_env : "";
+  auto wanted = [&](const std::string& metric) {
+    return filter.empty() || metric.find(filter) != std::string::npos;
+  };
   const DatasetInfo info = camera_info();
   std::vector<cv::Mat> frames;
   {
@@ -83,9 +92,14 @@ int main() {
     mi.geometry = model_geometry(info);
     mi.warmup_frames = 10;
     const Model model = Model::create(mi, 1);
+    for (Precision precision : {Precision::float32, Precision::bfloat16})
     for (int threads : {1, 2}) {
       for (RunMode mode : {RunMode::window, RunMode::streaming}) {
-        ForecastRunner run(model, mode, info.rows.target_rows(), info.image.width_px, threads);
+        const std::string metric = preset + "_" + run_mode_name(mode) + "_t" + std::to_string(threads) +
+                                   "_ms_per_frame" + (precision == Precision::bfloat16 ? "_bf16" : "");
+        if (!wanted(metric)) continue;
+        ForecastRunner run(model, mode, info.rows.target_rows(), info.image.width_px, threads,
+                           precision);
         for (int i = 0; i < 12; ++i) run.push(frames[i % frames.size()]);  // warm-up
         // The fast preset streams at 200 fps in the loop: enough frames for its 99th percentile.
         const int n = quick ? 10
@@ -104,22 +118,23 @@ int main() {
         std::sort(each_ms.begin(), each_ms.end());
         const double p99 = each_ms[std::min<std::size_t>(each_ms.size() - 1, (99 * each_ms.size()) / 100)];
         const long late = std::count_if(each_ms.begin(), each_ms.end(), [&](double x) { return x > 1e3 * info.frame_interval; });
-        char extra[320];
+        char extra[400];
         std::snprintf(extra, sizeof extra,
-                      ", \"preset\": \"%s\", \"mode\": \"%s\", \"threads\": %d, \"frames\": %d, "
+                      ", \"preset\": \"%s\", \"mode\": \"%s\", \"precision\": \"%s\", "
+                      "\"native_bfloat16\": %s, \"threads\": %d, \"frames\": %d, "
                       "\"p99_ms\": %.4g, \"late_frames\": %ld, "
                       "\"cpu_ms_per_frame\": %.4g, \"load_average\": %.2f, \"parameters\": %lld, "
                       "\"peer\": \"paper, RTX 2080 Ti, one window call\", \"peer_value\": 58, "
                       "\"ratio\": %.4g",
-                      preset.c_str(), run_mode_name(mode), threads, n, p99, late,
+                      preset.c_str(), run_mode_name(mode), precision_name(precision),
+                      cpu_has_native_bfloat16() ? "true" : "false", threads, n, p99, late,
                       1e3 * (cpu_seconds() - c0) / n, load_average(), model.parameter_count(), ms / 58.0);
-        print("gridsort_inference",
-              preset + "_" + run_mode_name(mode) + "_t" + std::to_string(threads) + "_ms_per_frame",
-              ms, "ms/frame", extra);
+        print("gridsort_inference", metric, ms, "ms/frame", extra);
       }
     }
   }
 
+  if (!wanted("_s_per_step")) return 0;
   // Training step time, batch 8, on a small synthetic data set at the camera's size.
   const std::string dir = (fs::temp_directory_path() / "sortsim_bench_gridsort_data").string();
   {

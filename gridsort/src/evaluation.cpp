@@ -172,12 +172,13 @@ void check_model_fits_data(const ModelInfo& m, const DatasetInfo& d) {
 
 Confusion evaluate_split(const Model& model, const Dataset& data, Split split, RunMode mode,
                          int threads, long long max_frames, double* ms_per_frame,
-                         const std::function<void(int, const ForecastRunner&)>& on_forecast) {
+                         const std::function<void(int, const ForecastRunner&)>& on_forecast,
+                         Precision precision) {
   check_model_fits_data(model.info(), data.info());
   const auto& d = data.info();
   const int P = d.horizon_frames;
   Confusion conf = Confusion::for_classes(d.class_names, d.class_eject);
-  ForecastRunner runner(model, mode, d.rows.target_rows(), d.image.width_px, threads);
+  ForecastRunner runner(model, mode, d.rows.target_rows(), d.image.width_px, threads, precision);
   long long forecasts = 0, pushes = 0;
   double seconds = 0.0;
   for (const auto& [begin, end] : data.runs(split)) {
@@ -281,7 +282,8 @@ EvaluateReport evaluate(const EvaluateOptions& o) {
         }
         ++k;
         progress.update(static_cast<double>(k));
-      });
+      },
+      o.precision);
   progress.finish();
   r.forecasts = k;
   nlohmann::json j = nlohmann::json::parse(r.confusion.json());
@@ -292,6 +294,7 @@ EvaluateReport evaluate(const EvaluateOptions& o) {
   j["forecasts"] = r.forecasts;
   j["ms_per_frame"] = r.ms_per_frame;
   j["device"] = model.device();
+  j["precision"] = precision_name(o.precision);
   j["parameters"] = model.parameter_count();
   r.json = j.dump(2);
   if (!o.out_dir.empty())

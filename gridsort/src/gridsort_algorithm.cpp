@@ -66,7 +66,8 @@ class GridsortAlgorithm : public sorter::SortingAlgorithm {
            "it was trained for; it is moved by " + mm(rows_.shift_m) +
            " mm and the activation times corrected for it");
     info("gridsort: " + path + " (" + model.info().spec.preset + ", " +
-         std::to_string(model.parameter_count()) + " parameters); input part = rows [" +
+         std::to_string(model.parameter_count()) + " parameters, " +
+         precision_name(precision_from_name(g.precision)) + "); input part = rows [" +
          std::to_string(rows_.input_begin) + ", " + std::to_string(rows_.input_end) +
          ") of the live frame, x from " + mm(ctx.image.x_of_row(rows_.input_begin)) + " to " +
          mm(ctx.image.x_of_row(rows_.input_end)) + " mm (nozzle line at " +
@@ -84,13 +85,19 @@ class GridsortAlgorithm : public sorter::SortingAlgorithm {
       if (ctx.class_eject[c]) g.activation.eject_values.push_back(static_cast<std::uint8_t>(c + 1));
     eject_probability_ = g.eject_probability;
     eject_values_ = g.activation.eject_values;
-    runner_ = std::make_unique<ForecastRunner>(model, mode, fg.height_px, fg.width_px, g.threads);
+    const Precision precision = precision_from_name(g.precision);
+    bfloat16_ = precision == Precision::bfloat16;
+    if (precision == Precision::bfloat16 && !cpu_has_native_bfloat16())
+      warn("gridsort: precision bfloat16 on a CPU without AVX512-BF16: oneDNN emulates it, "
+           "likely slower than float32");
+    runner_ = std::make_unique<ForecastRunner>(model, mode, fg.height_px, fg.width_px, g.threads,
+                                               precision);
     // A sorter runs its network before the material arrives: the first calls build LibTorch's
     // kernels and buffers (tens of ms each), which no camera frame waits for on a real machine.
     // A throwaway runner on blank frames, so the run's own state and results are untouched.
     {
       const auto t0 = std::chrono::steady_clock::now();
-      ForecastRunner warm(model, mode, fg.height_px, fg.width_px, g.threads);
+      ForecastRunner warm(model, mode, fg.height_px, fg.width_px, g.threads, precision);
       const cv::Mat blank = cv::Mat::zeros(rows_.input_end - rows_.input_begin, ctx.image.width_px, CV_8UC3);
       for (int i = 0; i < model.info().warmup_frames + 3; ++i) warm.push(blank);
       warmup_seconds_ = wall_seconds_since(t0);
@@ -127,7 +134,8 @@ class GridsortAlgorithm : public sorter::SortingAlgorithm {
             {"boxes_seen_again", static_cast<double>(extractor_->suppressed())},
             {"activations", static_cast<double>(activations_)},
             {"network_ms_per_frame", frames_ ? 1e3 * network_seconds_ / frames_ : 0.0},
-            {"network_warmup_ms", 1e3 * warmup_seconds_}};
+            {"network_warmup_ms", 1e3 * warmup_seconds_},
+            {"network_bfloat16", bfloat16_ ? 1.0 : 0.0}};
   }
 
   void save_state(ArchiveWriter& out) const override {
@@ -154,6 +162,7 @@ class GridsortAlgorithm : public sorter::SortingAlgorithm {
   DeploymentRows rows_;
   std::unique_ptr<ForecastRunner> runner_;
   double eject_probability_ = 0.0;
+  bool bfloat16_ = false;  // the network's arithmetic (algorithm.gridsort.precision)
   std::vector<std::uint8_t> eject_values_;
   cv::Mat filtered_;
   std::unique_ptr<ActivationExtractor> extractor_;

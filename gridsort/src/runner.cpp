@@ -5,14 +5,16 @@
 
 #include <cstring>
 #include <deque>
+#include <mutex>
 #include <stdexcept>
 
 namespace sortsim::gridsort {
 
 namespace {
 
-// The input part of one frame -> standardised [1, 3, H, W] on the model's device.
-torch::Tensor prepare(const Model::Impl& m, const cv::Mat& input_rgb) {
+// The input part of one frame -> standardised [1, 3, H, W] on the model's device, in `dtype`.
+torch::Tensor prepare(const Model::Impl& m, const cv::Mat& input_rgb,
+                      torch::ScalarType dtype = torch::kFloat32) {
   const auto& g = m.info.geometry;
   if (input_rgb.type() != CV_8UC3 || input_rgb.rows != g.rows.input_rows() ||
       input_rgb.cols != g.image.width_px)
@@ -24,7 +26,8 @@ torch::Tensor prepare(const Model::Impl& m, const cv::Mat& input_rgb) {
   cv::Mat r = resize_input(input_rgb, m.info.spec);
   if (!r.isContinuous()) r = r.clone();
   const auto u8 = torch::from_blob(r.data, {1, r.rows, r.cols, 3}, torch::kUInt8);
-  return standardise(u8, g.standardisation, m.device);
+  const auto x = standardise(u8, g.standardisation, m.device);
+  return dtype == torch::kFloat32 ? x : x.to(dtype);
 }
 
 // Probabilities [1, C, h, w] (any size) -> CV_32FC(C) HWC.
@@ -36,8 +39,9 @@ cv::Mat to_mat(const torch::Tensor& probs) {
   return out;
 }
 
+// Checkpoints hold float32 whatever the precision (bfloat16 -> float32 -> bfloat16 is exact).
 void write_tensor(ArchiveWriter& out, const torch::Tensor& t) {
-  const auto c = t.to(torch::kCPU).contiguous();
+  const auto c = t.to(torch::kCPU).to(torch::kFloat32).contiguous();
   out.write(std::vector<float>(c.data_ptr<float>(), c.data_ptr<float>() + c.numel()));
 }
 
@@ -46,10 +50,27 @@ void read_tensor(ArchiveReader& in, torch::Tensor& t) {
   in.read(v);
   if (static_cast<int64_t>(v.size()) != t.numel())
     throw std::runtime_error("GridSort checkpoint: state tensor has the wrong size");
-  t = torch::from_blob(v.data(), t.sizes(), torch::kFloat32).clone().to(t.device());
+  t = torch::from_blob(v.data(), t.sizes(), torch::kFloat32).clone().to(t.options());
 }
 
 }  // namespace
+
+const char* precision_name(Precision p) { return p == Precision::bfloat16 ? "bfloat16" : "float32"; }
+
+Precision precision_from_name(const std::string& name) {
+  if (name == "float32") return Precision::float32;
+  if (name == "bfloat16") return Precision::bfloat16;
+  if (name == "auto") return cpu_has_native_bfloat16() ? Precision::bfloat16 : Precision::float32;
+  throw std::invalid_argument("unknown precision '" + name + "'; valid: auto, float32, bfloat16");
+}
+
+bool cpu_has_native_bfloat16() {
+#if defined(__x86_64__) && defined(__GNUC__)
+  return __builtin_cpu_supports("avx512bf16");
+#else
+  return false;
+#endif
+}
 
 std::vector<cv::Mat> sequence_probabilities(const Model& model, const std::vector<cv::Mat>& inputs,
                                             int first_output) {
@@ -69,6 +90,9 @@ struct ForecastRunner::Impl {
   Model model;
   RunMode mode;
   int out_h, out_w, threads;
+  Precision precision;
+  torch::ScalarType dtype = torch::kFloat32;
+  GridPredictor net{nullptr};  // the model's own network, or its bfloat16 copy
   int N, warmup;
   long long seen = 0;
   // Window: the first ConvLSTM layer's input gates of the last N frames (the part of the window's
@@ -78,20 +102,42 @@ struct ForecastRunner::Impl {
   std::deque<cv::Mat> inputs;          // window: the last N input parts (for checkpoints)
   LstmState state;                     // streaming
   cv::Mat class_map, probs;
-  Impl(Model m, RunMode md, int h, int w, int t) : model(std::move(m)), mode(md), out_h(h), out_w(w), threads(t) {
+  Impl(Model m, RunMode md, int h, int w, int t, Precision p)
+      : model(std::move(m)), mode(md), out_h(h), out_w(w), threads(t), precision(p) {
     const auto& info = model.info();
     N = info.geometry.input_frames;
     warmup = std::max(1, info.warmup_frames);
+    auto& mi = *model.impl();
+    if (precision == Precision::float32) {
+      net = mi.net;
+    } else {
+      // A copy of the weights, converted: the model (shared with its other users) stays float32.
+      dtype = torch::kBFloat16;
+      {
+        // The new module draws initial weights: keep LibTorch's random stream as it was.
+        auto gen = at::detail::getDefaultCPUGenerator();
+        at::Tensor rng_state;
+        {
+          std::lock_guard<std::mutex> lock(gen.mutex());
+          rng_state = gen.get_state();
+        }
+        net = GridPredictor(info.spec);  // draws under the generator's own lock
+        std::lock_guard<std::mutex> lock(gen.mutex());
+        gen.set_state(rng_state);
+      }
+      weights_from_bytes(net, weights_to_bytes(mi.net), mi.device, "bfloat16 copy");
+      net->to(mi.device, dtype);
+    }
   }
   void zero() {
     auto& m = *model.impl();
-    state = m.net->zero_state(1, torch::TensorOptions().dtype(torch::kFloat32).device(m.device));
+    state = net->zero_state(1, torch::TensorOptions().dtype(dtype).device(m.device));
   }
   // Paper, Sec. 3.1: the probabilities resized to H_out x W_out, then the most likely class. The
   // resize and the argmax run in OpenCV on the interleaved probabilities: at 49 x 408 px LibTorch's
   // per-op overhead costs more than the arithmetic.
   void output(const torch::Tensor& logits) {
-    cv::Mat p = to_mat(torch::softmax(logits, 1));
+    cv::Mat p = to_mat(torch::softmax(logits.to(torch::kFloat32), 1));
     if (p.rows != out_h || p.cols != out_w)
       cv::resize(p, probs, cv::Size(out_w, out_h), 0, 0, cv::INTER_LINEAR);
     else
@@ -112,9 +158,9 @@ struct ForecastRunner::Impl {
 };
 
 ForecastRunner::ForecastRunner(Model model, RunMode mode, int output_height_px, int output_width_px,
-                               int threads)
+                               int threads, Precision precision)
     : impl_(std::make_unique<Impl>(std::move(model), mode, output_height_px, output_width_px,
-                                   threads)) {
+                                   threads, precision)) {
   if (output_height_px < 1 || output_width_px < 1)
     throw std::invalid_argument("GridSort output size must be at least 1x1 px");
   impl_->zero();
@@ -127,18 +173,19 @@ ForecastRunner& ForecastRunner::operator=(ForecastRunner&&) noexcept = default;
 bool ForecastRunner::push(const cv::Mat& input_rgb) {
   auto& r = *impl_;
   auto& m = *r.model.impl();
+  auto& net = r.net;
   TorchThreads threads(r.threads);
   torch::NoGradGuard no_grad;
-  m.net->eval();
-  const auto feats = m.net->encode(prepare(m, input_rgb));
+  net->eval();
+  const auto feats = net->encode(prepare(m, input_rgb, r.dtype));
   ++r.seen;
   if (r.mode == RunMode::streaming) {
-    const auto h = m.net->step(feats, r.state);
+    const auto h = net->step(feats, r.state);
     if (r.seen < r.warmup) return false;
-    r.output(m.net->decode(h));
+    r.output(net->decode(h));
     return true;
   }
-  r.first_layer_gates.push_back(m.net->cells.front()->input_gates(feats));
+  r.first_layer_gates.push_back(net->cells.front()->input_gates(feats));
   r.inputs.push_back(input_rgb.clone());
   if (static_cast<int>(r.first_layer_gates.size()) > r.N) {
     r.first_layer_gates.pop_front();
@@ -147,7 +194,7 @@ bool ForecastRunner::push(const cv::Mat& input_rgb) {
   if (static_cast<int>(r.first_layer_gates.size()) < r.N) return false;
   // The paper's way: the window from zero state; only per-frame work is reused.
   const std::vector<torch::Tensor> window(r.first_layer_gates.begin(), r.first_layer_gates.end());
-  r.output(m.net->decode(m.net->window_from_input_gates(window)));
+  r.output(net->decode(net->window_from_input_gates(window)));
   return true;
 }
 
@@ -155,6 +202,7 @@ const cv::Mat& ForecastRunner::class_map() const { return impl_->class_map; }
 const cv::Mat& ForecastRunner::probabilities() const { return impl_->probs; }
 long long ForecastRunner::frames_seen() const { return impl_->seen; }
 RunMode ForecastRunner::mode() const { return impl_->mode; }
+Precision ForecastRunner::precision() const { return impl_->precision; }
 const Model& ForecastRunner::model() const { return impl_->model; }
 
 void ForecastRunner::reset() {
@@ -207,9 +255,9 @@ void ForecastRunner::load_state(ArchiveReader& in) {
     auto& m = *r.model.impl();
     TorchThreads threads(r.threads);
     torch::NoGradGuard no_grad;
-    m.net->eval();
+    r.net->eval();
     for (const auto& f : frames) {
-      r.first_layer_gates.push_back(m.net->cells.front()->input_gates(m.net->encode(prepare(m, f))));
+      r.first_layer_gates.push_back(r.net->cells.front()->input_gates(r.net->encode(prepare(m, f, r.dtype))));
       r.inputs.push_back(f);
     }
   } else {

@@ -170,6 +170,52 @@ TEST(GridsortModel, SavedModelGivesIdenticalOutputsAndState) {
   fs::remove_all(dir);
 }
 
+// bfloat16 keeps 8 bits of mantissa (relative rounding 2^-9 = 0.002 per op): the probabilities
+// follow float32's to a few hundredths, the model's own weights stay float32, and a checkpoint
+// (written as float32, which holds every bfloat16 exactly) resumes bit for bit.
+TEST(GridsortModel, BfloatRunnerFollowsTheFloatOneAndResumesExactly) {
+  EXPECT_EQ(precision_from_name("float32"), Precision::float32);
+  EXPECT_EQ(precision_from_name("bfloat16"), Precision::bfloat16);
+  EXPECT_EQ(precision_from_name("auto"),
+            cpu_has_native_bfloat16() ? Precision::bfloat16 : Precision::float32);
+  EXPECT_THROW(precision_from_name("float16"), std::invalid_argument);
+  const DatasetInfo data = tiny::tiny_info();
+  const Model m = Model::create(tiny::tiny_model_info(data, RunMode::streaming), 11);
+  const std::vector<float> weights = m.flat_parameters();
+  const auto inputs = tiny_inputs(data, 12);
+  for (RunMode mode : {RunMode::window, RunMode::streaming}) {
+    ForecastRunner f(m, mode, 20, 64, 1), b(m, mode, 20, 64, 1, Precision::bfloat16);
+    EXPECT_EQ(b.precision(), Precision::bfloat16);
+    double worst = 0.0;
+    int forecasts = 0;
+    for (const auto& in : inputs) {
+      const bool ready = f.push(in);
+      ASSERT_EQ(ready, b.push(in));
+      if (!ready) continue;
+      ASSERT_EQ(b.probabilities().type(), CV_32FC(data.classes()));
+      worst = std::max(worst, max_abs_diff(f.probabilities(), b.probabilities()));
+      ++forecasts;
+    }
+    EXPECT_GT(forecasts, 2);
+    EXPECT_LT(worst, 0.03) << run_mode_name(mode);
+    EXPECT_GT(worst, 0.0) << run_mode_name(mode) << ": bfloat16 ran as float32";
+  }
+  EXPECT_EQ(m.flat_parameters(), weights);
+  for (RunMode mode : {RunMode::window, RunMode::streaming}) {
+    ForecastRunner a(m, mode, 20, 64, 1, Precision::bfloat16), c(m, mode, 20, 64, 1, Precision::bfloat16);
+    for (int i = 0; i < 6; ++i) a.push(inputs[i]);
+    ArchiveWriter w;
+    a.save_state(w);
+    ArchiveReader r(w.bytes());
+    c.load_state(r);
+    for (int i = 6; i < 10; ++i) {
+      ASSERT_TRUE(a.push(inputs[i]));
+      ASSERT_TRUE(c.push(inputs[i]));
+      EXPECT_TRUE(identical(a.probabilities(), c.probabilities())) << run_mode_name(mode);
+    }
+  }
+}
+
 TEST(GridsortModel, BadModelFilesGiveClearErrors) {
   const std::string dir = tiny::temp_dir("model_bad");
   fs::create_directories(dir);

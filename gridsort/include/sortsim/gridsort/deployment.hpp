@@ -20,6 +20,7 @@ struct GridsortSettings {
   std::string mode = "model";                 // "model" (as trained), "window", "streaming"
   int threads = 0;                            // 0: the process's OpenMP default
   std::string device = "cpu";
+  std::string precision = "auto";             // "auto" | "float32" | "bfloat16" (inference only)
   int output_height_px = 0, output_width_px = 0;  // H_out x W_out; 0: the target part's size
   double average_speed = 0.0;                 // m/s; 0: the belt speed (paper)
   // Correct the activation times for a belt faster or slower than in training (speed_lead).

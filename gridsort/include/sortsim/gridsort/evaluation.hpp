@@ -39,6 +39,7 @@ struct EvaluateOptions {
   int images = 8;          // PNGs of inputs, forecast and truth
   int threads = 0;
   std::string device = "cpu";
+  Precision precision = Precision::float32;
   long long max_frames = 0;  // forecasts scored (0: the whole split)
   bool force = false;        // write into a non-empty out_dir
 };
@@ -56,7 +57,8 @@ struct EvaluateReport {
 // warm-up), at the target part's native size. `on_forecast(last_input_position, runner)` sees each.
 Confusion evaluate_split(const Model& model, const Dataset& data, Split split, RunMode mode,
                          int threads, long long max_frames, double* ms_per_frame = nullptr,
-                         const std::function<void(int, const ForecastRunner&)>& on_forecast = {});
+                         const std::function<void(int, const ForecastRunner&)>& on_forecast = {},
+                         Precision precision = Precision::float32);
 
 // Checks that the model fits the data set (image, split, classes, N, P); throws
 // std::invalid_argument saying what differs.

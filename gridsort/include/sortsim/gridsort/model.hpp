@@ -141,13 +141,25 @@ std::vector<cv::Mat> sequence_probabilities(const Model& model, const std::vecto
 //             steps and the decoder.
 //  streaming: h and c are carried from frame to frame; a frame costs one encoder pass, one ConvLSTM
 //             step and the decoder. Forecasts are given after the model's warm-up frames.
+// The arithmetic of inference. bfloat16 runs the network (weights, activations, the ConvLSTM state)
+// in bfloat16, which oneDNN maps to the AVX512-BF16 instructions where the CPU has them; the
+// probabilities are taken in float32. Training is always float32.
+enum class Precision { float32, bfloat16 };
+// Whether this CPU runs bfloat16 convolutions natively (AVX512-BF16); without, oneDNN emulates them.
+bool cpu_has_native_bfloat16();
+const char* precision_name(Precision p);
+// "float32", "bfloat16", or "auto": bfloat16 where cpu_has_native_bfloat16(), else float32. Throws
+// std::invalid_argument for anything else.
+Precision precision_from_name(const std::string& name);
+
 class ForecastRunner {
  public:
   // `output_height_px` x `output_width_px`: H_out x W_out, the size of class_map() (the class
   // probabilities are resized, then the most likely class taken, as in the paper). `threads`: OpenMP
   // threads for the network (0: leave as is); the caller's setting is restored after each call.
+  // bfloat16 runs a converted copy of the weights; the model itself stays float32.
   ForecastRunner(Model model, RunMode mode, int output_height_px, int output_width_px,
-                 int threads = 0);
+                 int threads = 0, Precision precision = Precision::float32);
   ~ForecastRunner();
   ForecastRunner(ForecastRunner&&) noexcept;
   ForecastRunner& operator=(ForecastRunner&&) noexcept;
@@ -160,6 +172,7 @@ class ForecastRunner {
   void reset();                          // forget all frames (zero state)
   long long frames_seen() const;
   RunMode mode() const;
+  Precision precision() const;
   const Model& model() const;
 
   // Exact state for checkpoints (the last N input parts, or h and c).
