@@ -39,7 +39,7 @@ struct EvaluateOptions {
   int images = 8;          // PNGs of inputs, forecast and truth
   int threads = 0;
   std::string device = "cpu";
-  Precision precision = Precision::float32;
+  Precision precision = Precision::float32;  // sortsim evaluate: --precision, default auto
   long long max_frames = 0;  // forecasts scored (0: the whole split)
   bool force = false;        // write into a non-empty out_dir
 };
