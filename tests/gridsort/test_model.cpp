@@ -32,6 +32,26 @@ bool identical(const cv::Mat& a, const cv::Mat& b) {
          std::memcmp(a.data, b.data, a.total() * a.elemSize()) == 0;
 }
 
+// A runner restored from another's checkpoint after 6 frames gives the same next 4 forecasts, bit
+// for bit, in both modes.
+void expect_checkpoint_resumes_exactly(const Model& m, const std::vector<cv::Mat>& inputs,
+                                       Precision precision) {
+  for (RunMode mode : {RunMode::window, RunMode::streaming}) {
+    ForecastRunner a(m, mode, 20, 64, 1, precision), b(m, mode, 20, 64, 1, precision);
+    for (int i = 0; i < 6; ++i) a.push(inputs[i]);
+    ArchiveWriter w;
+    a.save_state(w);
+    ArchiveReader r(w.bytes());
+    b.load_state(r);
+    for (int i = 6; i < 10; ++i) {
+      ASSERT_TRUE(a.push(inputs[i]));
+      ASSERT_TRUE(b.push(inputs[i]));
+      EXPECT_TRUE(identical(a.probabilities(), b.probabilities()))
+          << run_mode_name(mode) << ", " << precision_name(precision);
+    }
+  }
+}
+
 }  // namespace
 
 TEST(GridsortModel, PaperPresetShapesAndParameterCount) {
@@ -154,19 +174,7 @@ TEST(GridsortModel, SavedModelGivesIdenticalOutputsAndState) {
     EXPECT_EQ(a.class_map().cols, 64);
   }
   // A runner restored from a checkpoint continues exactly.
-  for (RunMode mode : {RunMode::window, RunMode::streaming}) {
-    ForecastRunner a(m, mode, 20, 64, 1), b(m, mode, 20, 64, 1);
-    for (int i = 0; i < 6; ++i) a.push(inputs[i]);
-    ArchiveWriter w;
-    a.save_state(w);
-    ArchiveReader r(w.bytes());
-    b.load_state(r);
-    for (int i = 6; i < 10; ++i) {
-      ASSERT_TRUE(a.push(inputs[i]));
-      ASSERT_TRUE(b.push(inputs[i]));
-      EXPECT_TRUE(identical(a.probabilities(), b.probabilities())) << run_mode_name(mode);
-    }
-  }
+  expect_checkpoint_resumes_exactly(m, inputs, Precision::float32);
   fs::remove_all(dir);
 }
 
@@ -201,19 +209,7 @@ TEST(GridsortModel, BfloatRunnerFollowsTheFloatOneAndResumesExactly) {
     EXPECT_GT(worst, 0.0) << run_mode_name(mode) << ": bfloat16 ran as float32";
   }
   EXPECT_EQ(m.flat_parameters(), weights);
-  for (RunMode mode : {RunMode::window, RunMode::streaming}) {
-    ForecastRunner a(m, mode, 20, 64, 1, Precision::bfloat16), c(m, mode, 20, 64, 1, Precision::bfloat16);
-    for (int i = 0; i < 6; ++i) a.push(inputs[i]);
-    ArchiveWriter w;
-    a.save_state(w);
-    ArchiveReader r(w.bytes());
-    c.load_state(r);
-    for (int i = 6; i < 10; ++i) {
-      ASSERT_TRUE(a.push(inputs[i]));
-      ASSERT_TRUE(c.push(inputs[i]));
-      EXPECT_TRUE(identical(a.probabilities(), c.probabilities())) << run_mode_name(mode);
-    }
-  }
+  expect_checkpoint_resumes_exactly(m, inputs, Precision::bfloat16);
 }
 
 TEST(GridsortModel, BadModelFilesGiveClearErrors) {

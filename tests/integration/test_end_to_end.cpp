@@ -19,6 +19,7 @@
 #include <string>
 #include <thread>
 
+#include <sys/wait.h>
 #include <unistd.h>
 
 namespace fs = std::filesystem;
@@ -240,6 +241,25 @@ TEST_F(IntegrationEndToEnd, SortsAndAKilledRunResumesExactly) {
 }  // namespace
 
 namespace {
+
+#ifdef SORTSIM_HAVE_GRIDSORT
+// `sortsim evaluate --precision` takes auto, float32 or bfloat16; anything else is refused before the
+// model or the data are read, with the option, what it takes and what it got.
+TEST(IntegrationCli, EvaluateRefusesAnUnknownPrecision) {
+  const fs::path out = scratch("precision");
+  const std::string log = out.string() + ".log";
+  const std::string cmd = kProgram + " evaluate --model " + kSource +
+                          "/models/gridsort-fast-streaming.model --data " + out.string() +
+                          " --precision float16 --out " + out.string() + " > " + log + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  const std::string text = read(log);
+  for (const char* what : {"--precision", "auto, float32, bfloat16", "'float16'"})
+    EXPECT_NE(text.find(what), std::string::npos) << what << " missing in: " << text;
+  EXPECT_FALSE(fs::exists(out));
+}
+#endif
 
 // Blow-up detection: a bound that a healthy run crosses (particles slide down the chute faster than
 // 0.5 m/s) must stop the run with a message that names the time, the particle and the bound, and
