@@ -34,9 +34,9 @@ GridsortSettings read_gridsort_settings(config::Section s,
   g.precision = s.choice(
       "precision", g.precision, {"auto", "float32", "bfloat16"},
       {"", "Arithmetic of the network in the loop: float32, bfloat16 (weights, activations and the "
-           "ConvLSTM state; oneDNN runs it on AVX512-BF16 CPUs in 0.5-0.8 of float32's time, and "
+           "ConvLSTM state; oneDNN runs it on AVX512-BF16 CPUs in 0.4-0.7 of float32's time, and "
            "emulates it more slowly on others), or auto: bfloat16 where the CPU has AVX512-BF16, "
-           "else float32. Same Table-1 accuracy to 0.0003 (docs/results.md). The model file stays "
+           "else float32. Same Table-1 accuracy to 0.001 (docs/results.md). The model file stays "
            "float32."});
   g.output_height_px = s.get("output_height_px", g.output_height_px,
                              {"px", "H_out: rows of the forecast used for the nozzle activations "

@@ -65,9 +65,10 @@ class GridsortAlgorithm : public sorter::SortingAlgorithm {
       warn("gridsort: the trained input part does not fit the live frame at the nozzle distance "
            "it was trained for; it is moved by " + mm(rows_.shift_m) +
            " mm and the activation times corrected for it");
+    const Precision precision = precision_from_name(g.precision);
     info("gridsort: " + path + " (" + model.info().spec.preset + ", " +
-         std::to_string(model.parameter_count()) + " parameters, " +
-         precision_name(precision_from_name(g.precision)) + "); input part = rows [" +
+         std::to_string(model.parameter_count()) + " parameters, " + precision_name(precision) +
+         "); input part = rows [" +
          std::to_string(rows_.input_begin) + ", " + std::to_string(rows_.input_end) +
          ") of the live frame, x from " + mm(ctx.image.x_of_row(rows_.input_begin)) + " to " +
          mm(ctx.image.x_of_row(rows_.input_end)) + " mm (nozzle line at " +
@@ -85,8 +86,6 @@ class GridsortAlgorithm : public sorter::SortingAlgorithm {
       if (ctx.class_eject[c]) g.activation.eject_values.push_back(static_cast<std::uint8_t>(c + 1));
     eject_probability_ = g.eject_probability;
     eject_values_ = g.activation.eject_values;
-    const Precision precision = precision_from_name(g.precision);
-    bfloat16_ = precision == Precision::bfloat16;
     if (precision == Precision::bfloat16 && !cpu_has_native_bfloat16())
       warn("gridsort: precision bfloat16 on a CPU without AVX512-BF16: oneDNN emulates it, "
            "likely slower than float32");
@@ -135,7 +134,7 @@ class GridsortAlgorithm : public sorter::SortingAlgorithm {
             {"activations", static_cast<double>(activations_)},
             {"network_ms_per_frame", frames_ ? 1e3 * network_seconds_ / frames_ : 0.0},
             {"network_warmup_ms", 1e3 * warmup_seconds_},
-            {"network_bfloat16", bfloat16_ ? 1.0 : 0.0}};
+            {"network_bfloat16", runner_->precision() == Precision::bfloat16 ? 1.0 : 0.0}};
   }
 
   void save_state(ArchiveWriter& out) const override {
@@ -162,7 +161,6 @@ class GridsortAlgorithm : public sorter::SortingAlgorithm {
   DeploymentRows rows_;
   std::unique_ptr<ForecastRunner> runner_;
   double eject_probability_ = 0.0;
-  bool bfloat16_ = false;  // the network's arithmetic (algorithm.gridsort.precision)
   std::vector<std::uint8_t> eject_values_;
   cv::Mat filtered_;
   std::unique_ptr<ActivationExtractor> extractor_;

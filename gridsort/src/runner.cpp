@@ -91,7 +91,6 @@ struct ForecastRunner::Impl {
   RunMode mode;
   int out_h, out_w, threads;
   Precision precision;
-  torch::ScalarType dtype = torch::kFloat32;
   GridPredictor net{nullptr};  // the model's own network, or its bfloat16 copy
   int N, warmup;
   long long seen = 0;
@@ -112,7 +111,6 @@ struct ForecastRunner::Impl {
       net = mi.net;
     } else {
       // A copy of the weights, converted: the model (shared with its other users) stays float32.
-      dtype = torch::kBFloat16;
       {
         // The new module draws initial weights: keep LibTorch's random stream as it was.
         auto gen = at::detail::getDefaultCPUGenerator();
@@ -126,12 +124,15 @@ struct ForecastRunner::Impl {
         gen.set_state(rng_state);
       }
       weights_from_bytes(net, weights_to_bytes(mi.net), mi.device, "bfloat16 copy");
-      net->to(mi.device, dtype);
+      net->to(mi.device, dtype());
     }
+  }
+  torch::ScalarType dtype() const {
+    return precision == Precision::bfloat16 ? torch::kBFloat16 : torch::kFloat32;
   }
   void zero() {
     auto& m = *model.impl();
-    state = net->zero_state(1, torch::TensorOptions().dtype(dtype).device(m.device));
+    state = net->zero_state(1, torch::TensorOptions().dtype(dtype()).device(m.device));
   }
   // Paper, Sec. 3.1: the probabilities resized to H_out x W_out, then the most likely class. The
   // resize and the argmax run in OpenCV on the interleaved probabilities: at 49 x 408 px LibTorch's
@@ -177,7 +178,7 @@ bool ForecastRunner::push(const cv::Mat& input_rgb) {
   TorchThreads threads(r.threads);
   torch::NoGradGuard no_grad;
   net->eval();
-  const auto feats = net->encode(prepare(m, input_rgb, r.dtype));
+  const auto feats = net->encode(prepare(m, input_rgb, r.dtype()));
   ++r.seen;
   if (r.mode == RunMode::streaming) {
     const auto h = net->step(feats, r.state);
@@ -257,7 +258,7 @@ void ForecastRunner::load_state(ArchiveReader& in) {
     torch::NoGradGuard no_grad;
     r.net->eval();
     for (const auto& f : frames) {
-      r.first_layer_gates.push_back(r.net->cells.front()->input_gates(r.net->encode(prepare(m, f, r.dtype))));
+      r.first_layer_gates.push_back(r.net->cells.front()->input_gates(r.net->encode(prepare(m, f, r.dtype()))));
       r.inputs.push_back(f);
     }
   } else {
